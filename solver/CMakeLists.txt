@@ -6,6 +6,7 @@ add_library(hrad_solver STATIC
   effects.cpp
   element.cpp
   kernel.cpp
+  near_cells.cpp
   options.cpp
   patch_grid.cpp
   quadrature.cpp

@@ -7,6 +7,7 @@
 
 #include "solver/check.h"
 #include "solver/kernel.h"
+#include "solver/near_cells.h"
 #include "solver/quadrature.h"
 #include "solver/solver.h"
 
@@ -45,17 +46,6 @@ const RuleTable& TableFor(Shape shape, int order) {
                                                     MakeTable(Shape::kTriangle, 2),
                                                     MakeTable(Shape::kTriangle, 3)};
   return shape == Shape::kTriangle ? triangle[order - 1] : square[order - 1];
-}
-
-// Keeps element coordinates inside the reference domain.
-void ClampToDomain(Shape shape, double* s, double* t) {
-  *s = std::clamp(*s, 0.0, 1.0);
-  *t = std::clamp(*t, 0.0, 1.0);
-  if (shape == Shape::kTriangle && *s + *t > 1) {
-    const double k = 1.0 / (*s + *t);
-    *s *= k;
-    *t *= k;
-  }
 }
 
 int ElementCorners(Shape shape, const ElementFrame& f, Vec3* c) {
@@ -120,7 +110,7 @@ struct PairSamples {
   double form_test[2][kTests];
   double test_psi[2][kTests][kMaxBasis];
   bool tests_sampled = false;
-  double fmax = 0;          // largest form factor at any sample, either side
+  double fmax = 0;  // largest form factor at any sample, either side
   double side_fmax[2] = {0, 0};
   // Visibility, once cast.
   uint8_t blocked[kMaxPoints * kMaxPoints] = {};
@@ -165,6 +155,8 @@ class TransferKernel {
     double Total() const { return receiver + emitter; }
   };
 
+  // Near cells across an element's shorter side: finer for higher orders.
+  int NearCellsPerSide() const { return s_.options_.order + 1; }
   bool CanSplit(const Element& e, double area) const {
     return area * 0.25 >= s_.min_area_ && e.level + 1 < kMaxLevel && !s_.element_budget_reached();
   }
@@ -215,7 +207,9 @@ class TransferKernel {
   bool Split(int emitter, PairSamples& ps, bool can_r, bool can_e, const Variation& v,
              double err_emitter);
   // Gathers with the given per-node visibility, or (null) its own estimate.
-  void Gather(int emitter, PairSamples& ps, const double* given_vis = nullptr);
+  // `quick`: the link's whole transport is a small share of the threshold; near-field
+  // detail of the polynomials is not worth resolving (the mean over each element is used).
+  void Gather(int emitter, PairSamples& ps, const double* given_vis = nullptr, bool quick = false);
   void DenseVisibility(int emitter, const PairSamples& ps, double* vis) const;
   // 16 jittered segments between the two elements; true if one is clear.
   bool ProbeVisible(int emitter, const PairSamples& ps) const;
@@ -308,7 +302,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
       plan_tasks_->push_back({r, e});
       return true;
     }
-    Gather(emitter, ps, vis);
+    Gather(emitter, ps, vis, /*quick=*/true);
     return true;
   }
   const Variation vu = OracleVariation(ps, false);
@@ -462,7 +456,7 @@ double TransferKernel::Residual(const RuleTable& t, int count, const double* f, 
 }
 
 TransferKernel::Variation TransferKernel::OracleVariation(PairSamples& ps,
-                                                           bool with_visibility) const {
+                                                          bool with_visibility) const {
   const int P = ps.P, Q = ps.Q, nr = lr_.count(), ne = ps.le->count();
   Variation v;
   if (ps.near && !with_visibility && !ps.tests_sampled) SampleNearField(ps, true);
@@ -522,8 +516,8 @@ TransferKernel::Variation TransferKernel::OracleVariation(PairSamples& ps,
   return v;
 }
 
-bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e,
-                           const Variation& v, double err_emitter) {
+bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e, const Variation& v,
+                           double err_emitter) {
   // Subdivide the side whose variation dominates; the power oracle (equal shares) splits
   // the larger element, as Hanrahan et al. do. The emitter's own detail is resolved by
   // descending into its existing children.
@@ -532,11 +526,16 @@ bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e,
   const double scale = ps.delta * ps.fr.area * ps.fe.area;
   const bool expandable = EmitterExpandable(ps);
   bool split_receiver;
-  if (expandable && err_emitter > scale * v.Total()) split_receiver = false;
-  else if (!can_r) split_receiver = false;
-  else if (!can_e && !expandable) split_receiver = true;
-  else if (v.receiver != v.emitter) split_receiver = v.receiver > v.emitter;
-  else split_receiver = ps.fr.area >= ps.fe.area;
+  if (expandable && err_emitter > scale * v.Total())
+    split_receiver = false;
+  else if (!can_r)
+    split_receiver = false;
+  else if (!can_e && !expandable)
+    split_receiver = true;
+  else if (v.receiver != v.emitter)
+    split_receiver = v.receiver > v.emitter;
+  else
+    split_receiver = ps.fr.area >= ps.fe.area;
   if (plan_tasks_ != nullptr) {
     if (split_receiver) {
       EnsureChildren(r, gr_, lr_);
@@ -561,7 +560,7 @@ bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e,
 
 // Projects the incident radiosity H onto the receiver's basis,
 // proj[c][i] = integral over r of phi_i(x) H(x) dx, and adds rho * proj to its gather.
-void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vis) {
+void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vis, bool quick) {
   ++ctx_.counters.links;
   const PatchGeometry& ge = *ps.ge;
   const ElementLayout& le = *ps.le;
@@ -580,8 +579,10 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
   // kernel-weighted visible share of the emitter seen from the node, from a denser jittered
   // set of rays (point-sampled visibility is what limits accuracy in penumbrae).
   double vis[kMaxPoints];
-  if (given_vis != nullptr) std::copy(given_vis, given_vis + P, vis);
-  else std::fill(vis, vis + P, 1.0);
+  if (given_vis != nullptr)
+    std::copy(given_vis, given_vis + P, vis);
+  else
+    std::fill(vis, vis + P, 1.0);
   if (given_vis == nullptr && ps.partial) DenseVisibility(emitter, ps, vis);
   double proj[kChannels][kMaxBasis] = {};
   if (!ps.near) {
@@ -598,37 +599,55 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
     }
   } else if (ps.outer_on_receiver) {
     ++ctx_.counters.near_links;
-    // H(x_p) = vis dB(y_hat) F(x_p -> e) + integral of G (dB(y) - dB(y_hat)) dy, y_hat the
-    // point of e nearest x_p: Lambert's formula where G is singular, quadrature only for the
-    // much smoother remainder.
-    for (int p = 0; p < P; ++p) {
-      double s, t, es, et, psi[kMaxBasis];
-      ge.Project(ps.xs[p], &s, &t);
-      PatchToElement(*ps.e, s, t, &es, &et);
-      ClampToDomain(ge.shape, &es, &et);
-      le.basis().Evaluate(es, et, psi);
-      double dbh[kChannels], rest[kChannels] = {0, 0, 0};
-      for (int c = 0; c < kChannels; ++c) {
-        double v = 0;
-        for (int j = 0; j < ne; ++j) v += psi[j] * ps.ue[c * ne + j];
-        dbh[c] = v * inv_sqrt_ae;
-      }
-      if (ne > 1)
-        for (int q = 0; q < Q; ++q) {
-          const double k = te.points[q].w * ps.g[p * Q + q];
-          for (int c = 0; c < kChannels; ++c) rest[c] += k * (dbq[q][c] - dbh[c]);
+    // H(x_p) = vis times the integral over e of G dB: Lambert's formula, exact for the
+    // constant basis; a higher-order dB is summed over near cells of e, each the exact form
+    // factor of the cell times the mean of dB over it (a Gauss rule for the remainder is
+    // unbounded on elongated touching elements).
+    NearCell cells[kMaxNearCells];
+    double cell_db[kMaxNearCells][kChannels];
+    int ncells = 0;
+    if (ne > 1) {
+      ncells = MakeNearCells(ge.shape, ps.fe, quick ? 0 : NearCellsPerSide(), cells);
+      for (int k = 0; k < ncells; ++k) {
+        double psi[kMaxBasis];
+        CellBasisMeans(le.basis(), cells[k], psi);
+        for (int c = 0; c < kChannels; ++c) {
+          double v = 0;
+          for (int j = 0; j < ne; ++j) v += psi[j] * ps.ue[c * ne + j];
+          cell_db[k][c] = v * inv_sqrt_ae;
         }
-      const double w = vis[p] * tr_.points[p].w * sqrt_ar;
-      for (int c = 0; c < kChannels; ++c) {
-        const double hp = dbh[c] * ps.form[0][p] + ps.fe.area * rest[c];
-        for (int i = 0; i < nr; ++i) proj[c][i] += w * tr_.psi[p][i] * hp;
       }
+    }
+    for (int p = 0; p < P; ++p) {
+      double hp[kChannels];
+      if (ncells <= 1) {  // constant dB over e (order 1), or its mean (a quick link)
+        const double* db = ne == 1 ? dbq[0] : cell_db[0];
+        for (int c = 0; c < kChannels; ++c) hp[c] = db[c] * ps.form[0][p];
+      } else {
+        std::fill(hp, hp + kChannels, 0.0);
+        for (int k = 0; k < ncells; ++k) {
+          const double f =
+              PointPolygonFormFactor(ps.xs[p], gr_.normal, cells[k].corners, cells[k].n, ge.normal);
+          if (f == 0) continue;
+          for (int c = 0; c < kChannels; ++c) hp[c] += f * cell_db[k][c];
+        }
+      }
+      const double w = vis[p] * tr_.points[p].w * sqrt_ar;
+      for (int c = 0; c < kChannels; ++c)
+        for (int i = 0; i < nr; ++i) proj[c][i] += w * tr_.psi[p][i] * hp[c];
     }
   } else {
     ++ctx_.counters.near_links;
     // By symmetry of G: proj_i = integral over e of dB(y) J_i(y) dy with
-    // J_i(y) = vis phi_i(x_hat) F(y -> r) + integral of G vis (phi_i(x) - phi_i(x_hat)) dx,
-    // x_hat the point of r nearest y.
+    // J_i(y) = vis times the integral over r of G phi_i: Lambert's formula for the constant
+    // phi_0, near cells of r for the others (as above).
+    NearCell cells[kMaxNearCells];
+    double cell_psi[kMaxNearCells][kMaxBasis];
+    int ncells = 0;
+    if (nr > 1) {
+      ncells = MakeNearCells(gr_.shape, ps.fr, quick ? 0 : NearCellsPerSide(), cells);
+      for (int k = 0; k < ncells; ++k) CellBasisMeans(lr_.basis(), cells[k], cell_psi[k]);
+    }
     for (int q = 0; q < Q; ++q) {
       double wg = 0, wgv = 0, vmean = 0;
       for (int p = 0; p < P; ++p) {
@@ -638,20 +657,17 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
         vmean += tr_.points[p].w * vis[p];
       }
       const double vq = wg > 0 ? wgv / wg : vmean;
-      double s, t, es, et, psi_hat[kMaxBasis];
-      gr_.Project(ps.ys[q], &s, &t);
-      PatchToElement(*ps.r, s, t, &es, &et);
-      ClampToDomain(gr_.shape, &es, &et);
-      lr_.basis().Evaluate(es, et, psi_hat);
-      double j[kMaxBasis];
-      for (int i = 0; i < nr; ++i) {
-        double rest = 0;
-        if (i > 0)  // psi_0 is constant: no remainder
-          for (int p = 0; p < P; ++p)
-            rest += tr_.points[p].w * ps.g[p * Q + q] * vis[p] * (tr_.psi[p][i] - psi_hat[i]);
-        j[i] = (vq * psi_hat[i] * ps.form[1][q] + ps.fr.area * rest) * inv_sqrt_ar;
+      double j[kMaxBasis] = {};
+      j[0] = ps.form[1][q] * tr_.psi[0][0];  // psi_0 is constant
+      if (ncells == 1)                       // quick: the mean of phi
+        for (int i = 1; i < nr; ++i) j[i] = ps.form[1][q] * cell_psi[0][i];
+      for (int k = 0; k < ncells && ncells > 1; ++k) {
+        const double f =
+            PointPolygonFormFactor(ps.ys[q], ge.normal, cells[k].corners, cells[k].n, gr_.normal);
+        if (f == 0) continue;
+        for (int i = 1; i < nr; ++i) j[i] += f * cell_psi[k][i];
       }
-      const double w = te.points[q].w * ps.fe.area;
+      const double w = te.points[q].w * ps.fe.area * vq * inv_sqrt_ar;
       for (int c = 0; c < kChannels; ++c)
         for (int i = 0; i < nr; ++i) proj[c][i] += w * dbq[q][c] * j[i];
     }
@@ -820,7 +836,8 @@ bool TransferKernel::RefineDirect(const PointLight& light, Element* r) {
   double measure;
   if (kernel_oracle_)
     measure = std::max(Residual(tr_, nr, gv, 1), partial ? Residual(tr_, nr, g, 1) : 0.0);
-  else measure = partial ? gmax_u : gmean;
+  else
+    measure = partial ? gmax_u : gmean;
   const double err = scale * fr.area * measure;
   if ((err > threshold_ || gmax_u == 0) && can_split) {
     EnsureChildren(r, gr_, lr_);
@@ -863,8 +880,7 @@ void Solver::Transfer(int emitter, Element* emitter_root, int receiver, Element*
 
 std::vector<Solver::ElementPair> Solver::ExpandTransfer(int emitter, Element* emitter_root,
                                                         int receiver, Element* receiver_root,
-                                                        TransferContext& ctx,
-                                                        int min_tasks) const {
+                                                        TransferContext& ctx, int min_tasks) const {
   HRAD_CHECK(ctx.allocator != nullptr);
   ++ctx.counters.transfers;
   std::vector<ElementPair> frontier = {{receiver_root, emitter_root}}, next, tasks;

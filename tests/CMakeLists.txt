@@ -28,8 +28,19 @@ hrad_add_test(kernel_test hrad_solver)
 hrad_add_test(exact_answers_test hrad_solver)
 hrad_add_test(solver_invariants_test hrad_solver)
 
-# variants/: linked as objects so every registrar is kept.
-hrad_add_test(variants_test hrad_variants hrad_solver LABELS parallel)
+# variants/: linked as objects so every registrar is kept. One CTest test per variant (not
+# per case), so that each process solves the sequential references once.
+add_executable(variants_test variants_test.cpp)
+target_link_libraries(variants_test PRIVATE hrad_variants hrad_solver GTest::gtest
+                                            GTest::gtest_main)
+foreach(group emitter transfer element)
+  add_test(NAME variants_test.${group}
+           COMMAND variants_test --gtest_filter=All/EveryVariant.*/${group}_*)
+  set_tests_properties(variants_test.${group} PROPERTIES LABELS "unit;parallel")
+endforeach()
+add_test(NAME variants_test.other
+         COMMAND variants_test --gtest_filter=-All/EveryVariant.*/emitter_*:All/EveryVariant.*/transfer_*:All/EveryVariant.*/element_*)
+set_tests_properties(variants_test.other PROPERTIES LABELS "unit;parallel")
 
 # bench/: probes, and the command line end to end.
 hrad_add_test(harness_probe_test hrad_bench)

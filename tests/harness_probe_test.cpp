@@ -43,7 +43,7 @@ TEST(PapiThreadCounters, DegradeCleanlyOnThisMachine) {
   PapiThreadCounters counters;
   counters.Start();
   volatile double sink = 0;
-  for (int i = 0; i < 100000; ++i) sink += i * 0.5;
+  for (int i = 0; i < 100000; ++i) sink = sink + i * 0.5;
   const PapiValues v = counters.Stop();
   if (counters.ok()) {
     bool counted = false;

@@ -2,6 +2,7 @@
 // scale invariance, hierarchy consistency, and stability on hard cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "solver/shooting.h"
@@ -25,8 +26,10 @@ Scene EffectsScene() {
   sb.AddSurface("back", "wall", {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}});
   sb.AddSurface("left", "black", {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}});
   sb.AddSurface("block-top", "wall", testing::RectZ(0.3, 0.5, 0.3, 0.5, 0.3, true));
-  sb.AddSurface("block-side", "wall", {{0.5, 0.3, 0}, {0.5, 0.5, 0}, {0.5, 0.5, 0.3}, {0.5, 0.3, 0.3}});
-  sb.AddSurface("outside", "wall", {{1.2, 0, 0}, {1.2, 0, 1}, {1.2, 1, 1}, {1.2, 1, 0}});  // faces +x, away
+  sb.AddSurface("block-side", "wall",
+                {{0.5, 0.3, 0}, {0.5, 0.5, 0}, {0.5, 0.5, 0.3}, {0.5, 0.3, 0.3}});
+  sb.AddSurface("outside", "wall",
+                {{1.2, 0, 0}, {1.2, 0, 1}, {1.2, 1, 1}, {1.2, 1, 0}});  // faces +x, away
   sb.AddPointLight("bulb", {0.7, 0.3, 0.8}, {2, 2, 2});
   return std::move(sb).Build();
 }
@@ -124,8 +127,10 @@ TEST(Hierarchy, FindLeafReturnsTheLeafContainingThePoint) {
         PatchToElement(*leaf, s, t, &es, &et);
         EXPECT_GE(es, -1e-9);
         EXPECT_GE(et, -1e-9);
-        if (g.shape == Shape::kTriangle) EXPECT_LE(es + et, 1 + 1e-9);
-        else EXPECT_LE(std::max(es, et), 1 + 1e-9);
+        if (g.shape == Shape::kTriangle)
+          EXPECT_LE(es + et, 1 + 1e-9);
+        else
+          EXPECT_LE(std::max(es, et), 1 + 1e-9);
       }
   }
 }
@@ -163,6 +168,47 @@ TEST(Stability, HardCasesStayFinite) {
         EXPECT_GE(s.radiosity[c], 0) << s.name;
       }
   }
+}
+
+// Furniture is full of long thin faces touching at right angles and facing each other across
+// centimetre gaps (drawer fronts, cabinet bodies, shelf edges). A quadrature rule for the
+// near-field remainder there once sent 22 times an emitter's power into a 2 cm drawer top,
+// and the floor gained 15 % energy at order 2. Closed floor: absorbed + unshot = emitted; and
+// nothing outshines the lights.
+TEST(Stability, ThinTouchingFurnitureConservesEnergy) {
+  SolveOptions o;
+  o.order = 2;
+  o.epsilon = 3e-4;
+  const auto r = testing::Solve(
+      MakeBuiltinScene("office-floor:rooms=1,furnished=1,clutter=0,bay=2.6,depth=3.2,tile=100,"
+                       "floor_tile=100,panel=100"),
+      o);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(r.energy.absorbed[c] + r.energy.unshot[c], r.energy.emitted[c],
+                0.01 * r.energy.emitted[c])
+        << "channel " << c;
+  double brightest_light = 0;
+  for (const auto& s : r.surfaces)
+    if (s.name.find("light") != std::string::npos)
+      brightest_light = std::max(brightest_light, s.radiosity[0]);
+  ASSERT_GT(brightest_light, 0);
+  for (const auto& s : r.surfaces)
+    for (int c = 0; c < 3; ++c) EXPECT_LE(s.radiosity[c], brightest_light * 1.01) << s.name;
+}
+
+TEST(Stability, ThinTouchingFurnitureStaysBoundedAtOrder3) {
+  SolveOptions o;
+  o.order = 3;
+  o.epsilon = 1e-3;
+  o.convergence = 0.99;
+  const auto r = testing::Solve(testing::FurnishedOfficeRoom(), o);
+  for (int c = 0; c < 3; ++c)  // the door is open: some light leaves
+    EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], 1.005 * r.energy.emitted[c]);
+  for (const auto& s : r.surfaces)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(s.radiosity[c], 0) << s.name;
+      EXPECT_LE(s.radiosity[c], 41) << s.name;  // the light: E = 40 W/m^2 (plus reflection)
+    }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // fails the test instead of hanging).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
@@ -95,14 +96,55 @@ Outcome RunWithWatchdog(Scene scene, const SolveOptions& so, const std::string& 
   return future.get();
 }
 
+// The scenes every case runs: the Cornell box, a closed box with an occluder (energy), and a
+// small furnished office (desk with drawers, chair, bookcases, cabinet; many touching faces).
+Scene SceneNamed(const std::string& name) {
+  if (name == "cornell") return MakeBuiltinScene("cornell");
+  if (name == "office") return testing::FurnishedOfficeRoom();
+  return testing::BoxWithOccluder();
+}
+SolveOptions OptionsFor(const std::string& name) {
+  SolveOptions so;
+  so.epsilon = Epsilon();
+  if (name == "office") {
+    so.epsilon = kThreadSanitizer ? 3e-3 : 1e-3;
+    so.convergence = 0.99;
+  }
+  return so;
+}
+
+// The furnished office is checked surface by surface where the light is: every surface
+// carrying at least 1 % of the room's power (area times radiosity) agrees within 2 %, and the
+// power-weighted mean deviation is under 0.5 %. Not every surface within 1 %: the faces in narrow
+// gaps (the backs of the whiteboard and bookcases, 3 cm from the wall; drawer faces) are lit
+// through slits, and there the sequential answer itself moves by 20-35 % between epsilon
+// and epsilon / 3; a different shooting order lands elsewhere in that error (measured up
+// to 4.5 %). A lost or doubled transfer shows in the weighted mean and the energy.
+void ExpectOfficeAgrees(const Outcome& got, const Outcome& ref) {
+  for (int ch = 0; ch < 3; ++ch) {
+    double total = 0, weighted = 0;
+    for (const SurfaceResult& r : ref.surfaces) total += r.area * r.radiosity[ch];
+    for (size_t i = 0; i < ref.surfaces.size(); ++i) {
+      const double want = ref.surfaces[i].radiosity[ch];
+      const double have = got.surfaces[i].radiosity[ch];
+      weighted += ref.surfaces[i].area * std::fabs(have - want);
+      if (ref.surfaces[i].area * want >= 0.01 * total) {
+        EXPECT_NEAR(have, want, 0.02 * want)
+            << "office " << ref.surfaces[i].name << " channel " << ch;
+      }
+    }
+    EXPECT_LE(weighted, 0.005 * total) << "office channel " << ch;
+    // The door is open: what is absorbed and left unshot can only fall short of emitted.
+    EXPECT_LE(got.energy.absorbed[ch] + got.energy.unshot[ch], 1.005 * got.energy.emitted[ch]);
+  }
+}
+
 const Outcome& Reference(const std::string& scene_name) {
   static std::map<std::string, Outcome> cache;
   auto it = cache.find(scene_name);
   if (it != cache.end()) return it->second;
-  SolveOptions so;
-  so.epsilon = Epsilon();
-  Scene scene = scene_name == "cornell" ? MakeBuiltinScene("cornell") : testing::BoxWithOccluder();
-  return cache[scene_name] = RunWithWatchdog(scene, so, "sequential", VariantOptions{}, "reference");
+  return cache[scene_name] = RunWithWatchdog(SceneNamed(scene_name), OptionsFor(scene_name),
+                                             "sequential", VariantOptions{}, "reference");
 }
 
 class EveryVariant : public ::testing::TestWithParam<Case> {};
@@ -115,14 +157,19 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   vo.lures = c.mech.lures;
   vo.arena = c.mech.arena;
   vo.queue = c.mech.queue;
-  SolveOptions so;
-  so.epsilon = Epsilon();
-  for (const std::string scene_name : {"cornell", "box"}) {
-    Scene scene = scene_name == "cornell" ? MakeBuiltinScene("cornell") : testing::BoxWithOccluder();
+  for (const std::string scene_name : {"cornell", "box", "office"}) {
+    // ThreadSanitizer runs the office (its slowest scene) at two threads only.
+    if (scene_name == "office" && kThreadSanitizer && c.threads != 2) continue;
+    const Scene scene = SceneNamed(scene_name);
+    const SolveOptions so = OptionsFor(scene_name);
     const Outcome& ref = Reference(scene_name);
     const Outcome got = RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.mech.name);
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
+    if (scene_name == "office") {
+      ExpectOfficeAgrees(got, ref);
+      continue;
+    }
     for (size_t i = 0; i < ref.surfaces.size(); ++i)
       for (int ch = 0; ch < 3; ++ch) {
         const double want = ref.surfaces[i].radiosity[ch];
