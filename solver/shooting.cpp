@@ -35,6 +35,7 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
     const int e = list.Top();
     if (e < 0 || list.TopKey() <= 0) break;
     Element* emitter = solver.root(e);
+    solver.Flush(e, emitter);  // its subtree is read as the emitter
     solver.ShotReceivers(e, emitter, stats.shooting_iterations, ctx, receivers);
     for (int r : receivers) {
       solver.Transfer(e, emitter, r, solver.root(r), ctx);
@@ -54,6 +55,7 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
       }
     }
   }
+  solver.FlushAll();
   list.Resum();
   stats.convergence = convergence();
   stats.counters = ctx.counters;

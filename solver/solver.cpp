@@ -69,6 +69,8 @@ Solver::Solver(Scene scene, const SolveOptions& options)
     max_reflectance_ = std::max(max_reflectance_, MaxComponent(reflectance_[i]));
   }
   roots_.resize(n, nullptr);
+  pending_.assign(static_cast<size_t>(n) * kChannels * kMaxBasis, 0.0f);
+  has_pending_.assign(n, 0);
   absorbed_.assign(n, Rgb{0, 0, 0});
   for (int i = 0; i < n; ++i) roots_[i] = NewRoot(layout(i), *allocator_);
   element_count_ = n;
@@ -79,6 +81,8 @@ Solver::~Solver() {
 }
 
 void Solver::Initialize(TransferContext& ctx) {
+  std::fill(pending_.begin(), pending_.end(), 0.0f);
+  std::fill(has_pending_.begin(), has_pending_.end(), 0);
   for (int i = 0; i < patch_count(); ++i) {
     const ElementLayout& l = layout(i);
     ClearUnshot(i, roots_[i]);
@@ -210,7 +214,57 @@ void PushPullRec(Element* e, const double* down, const ElementLayout& l) {
 }  // namespace
 
 void Solver::PushPull(int patch, Element* root) const {
-  if (root->touched) PushPullRec(root, nullptr, layout(patch));
+  if (!root->touched) return;
+  const ElementLayout& l = layout(patch);
+  const int m = kChannels * l.count();
+  float* pending = &pending_[static_cast<size_t>(patch) * kChannels * kMaxBasis];
+  bool below = false;  // anything gathered under the root?
+  if (!root->IsLeaf())
+    for (int c = 0; c < kChildren && !below; ++c) below = l.Child(root, c)->touched;
+  if (!root->IsLeaf() && !below) {
+    // Only the root received: its own coefficients take it now (the root is what the
+    // sorted list and the results read); the push to its subtree waits in `pending` until
+    // something reads below the root (Flush). A shot into a refined receiver then costs
+    // O(1), not O(its elements).
+    float* g = l.Gather(root);
+    float* b = l.B(root);
+    float* u = l.Unshot(root);
+    double dot = 0, gg = 0;  // Parseval: the subtree's unshot energy grows by 2<u,g> + |g|^2
+    for (int i = 0; i < m; ++i) {
+      dot += static_cast<double>(u[i]) * g[i];
+      gg += static_cast<double>(g[i]) * g[i];
+      b[i] += g[i];
+      u[i] += g[i];
+      pending[i] += g[i];
+      g[i] = 0;
+    }
+    root->unshot_energy = static_cast<float>(std::max(0.0, root->unshot_energy + 2 * dot + gg));
+    root->touched = 0;
+    has_pending_[patch] = 1;
+    return;
+  }
+  double down[kChannels * kMaxBasis];
+  const bool with_pending = has_pending_[patch] != 0;
+  if (with_pending)
+    for (int i = 0; i < m; ++i) down[i] = pending[i], pending[i] = 0;
+  has_pending_[patch] = 0;
+  PushPullRec(root, with_pending ? down : nullptr, l);
+}
+
+void Solver::Flush(int patch, Element* root) const {
+  if (!has_pending_[patch]) return;
+  // The root already holds the pending radiosity; pushing it down and pulling back leaves
+  // the root as it is and brings its subtree up to date.
+  const ElementLayout& l = layout(patch);
+  float* pending = &pending_[static_cast<size_t>(patch) * kChannels * kMaxBasis];
+  double down[kChannels * kMaxBasis];
+  for (int i = 0; i < kChannels * l.count(); ++i) down[i] = pending[i], pending[i] = 0;
+  has_pending_[patch] = 0;
+  PushPullRec(root, down, l);
+}
+
+void Solver::FlushAll() const {
+  for (int i = 0; i < patch_count(); ++i) Flush(i, roots_[i]);
 }
 
 void Solver::ClearUnshot(int patch, Element* root) const {

@@ -20,17 +20,17 @@ namespace hrad {
 
 // Work counters of one thread; summed after the timed region.
 struct TransferCounters {
-  int64_t transfers = 0;       // (emitter, receiver) surface pairs refined
-  int64_t element_pairs = 0;   // element pairs examined by the oracle
-  int64_t links = 0;           // element pairs accepted (gathered)
-  int64_t near_links = 0;      // of those, evaluated with the analytic near-field formula
-  int64_t quick_links = 0;     // of those, whole transport below the threshold: no oracle
-  int64_t rays = 0;            // visibility rays cast
-  int64_t subdivisions = 0;    // elements split (4 children each)
-  int64_t culled = 0;          // receivers skipped by culling
-  int64_t cull_rays = 0;       // rays cast to decide it
-  int64_t copied_blocks = 0;   // emitter-copy children copied from the original (lazy copy)
-  int64_t pushed_blocks = 0;   // emitter-copy children created by push
+  int64_t transfers = 0;      // (emitter, receiver) surface pairs refined
+  int64_t element_pairs = 0;  // element pairs examined by the oracle
+  int64_t links = 0;          // element pairs accepted (gathered)
+  int64_t near_links = 0;     // of those, evaluated with the analytic near-field formula
+  int64_t quick_links = 0;    // of those, whole transport below the threshold: no oracle
+  int64_t rays = 0;           // visibility rays cast
+  int64_t subdivisions = 0;   // elements split (4 children each)
+  int64_t culled = 0;         // receivers skipped by culling
+  int64_t cull_rays = 0;      // rays cast to decide it
+  int64_t copied_blocks = 0;  // emitter-copy children copied from the original (lazy copy)
+  int64_t pushed_blocks = 0;  // emitter-copy children created by push
 
   TransferCounters& operator+=(const TransferCounters& o);
 };
@@ -133,7 +133,14 @@ class Solver {
   // Finishes one pair of ExpandTransfer (adds to ctx.incident).
   void RefinePair(int emitter, int receiver, const ElementPair& pair, TransferContext& ctx) const;
   // Pushes gathered radiosity to the leaves, adds it to B and unshot, pulls both back up.
+  // Radiosity gathered at the root alone updates the root at once and reaches the subtree
+  // at the next PushPull or Flush (call it before reading below the root). `root` must be
+  // the patch's own root.
   void PushPull(int patch, Element* root) const;
+  // Brings the subtree up to date with what PushPull deferred (before the patch shoots, and
+  // before results read its leaves).
+  void Flush(int patch, Element* root) const;
+  void FlushAll() const;
   // Zeroes the unshot radiosity of a whole hierarchy (after the emitter has shot).
   void ClearUnshot(int patch, Element* root) const;
   // Unshot power of a hierarchy, mean over channels (W), from its root.
@@ -169,8 +176,10 @@ class Solver {
   std::vector<Rgb> reflectance_;
   std::vector<Rgb> emission_;
   std::vector<Element*> roots_;
+  mutable std::vector<float> pending_;  // per patch: radiosity the subtree still lacks
+  mutable std::vector<uint8_t> has_pending_;
   std::vector<Rgb> absorbed_;
-  std::vector<Vec3> centre_;     // bounding sphere of each patch
+  std::vector<Vec3> centre_;  // bounding sphere of each patch
   std::vector<double> radius_;
   double max_patch_area_ = 0;
   double max_reflectance_ = 0;

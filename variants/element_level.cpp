@@ -68,6 +68,7 @@ class ElementLevel final : public Variant {
             return;
           }
           shot = shots++;
+          core.Flush(emitter, core.root(emitter));  // its subtree is read as the emitter
           next_receiver = 0;
           core.ShotReceivers(emitter, core.root(emitter), shot, w.ctx, receivers);
           clock.Maybe(probe, state, shots);

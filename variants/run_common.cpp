@@ -13,6 +13,7 @@ VariantStats FinishRun(SharedState& state, std::vector<Worker>& workers,
                        std::vector<WorkerCounters>& counters, Arenas& arenas, int64_t shots,
                        std::chrono::steady_clock::time_point start) {
   state.MergeRemaining(workers[0]);
+  state.core().FlushAll();
   state.list().Resum();
   VariantStats stats;
   stats.solve.shooting_iterations = shots;

@@ -60,6 +60,7 @@ void SharedState::BeginEmitter(int emitter) {
   // later one sees the flag (receivers test it with the lock held).
   Surface& s = surfaces_[emitter];
   std::lock_guard<InstrumentedMutex> lock(s.lock);
+  core_.Flush(emitter, core_.root(emitter));  // its subtree is read by the copies
   s.shooting.store(true, std::memory_order_release);
 }
 
