@@ -63,7 +63,8 @@ void Solver::ShotReceivers(int emitter, const Element* emitter_root, int64_t sho
   const Vec3 nx = Normalize(ge.edge_u);
   const Vec3 ny = Cross(nz, nx);
   uint64_t h = Mix(static_cast<uint64_t>(emitter) * 0x9e37ull + static_cast<uint64_t>(shot));
-  std::vector<Segment> rays;
+  std::vector<Segment>& rays = ctx.cull_rays;
+  rays.clear();
   rays.reserve(kPointGrid * kPointGrid * kDirectionGrid * kDirectionGrid);
   const double lift = 1e-7 * ge.diameter;
   // Stratified cosine-distributed directions in a local frame, jittered once per solve; each
@@ -86,8 +87,10 @@ void Solver::ShotReceivers(int emitter, const Element* emitter_root, int64_t sho
     const Vec3 ax = nx * c + ny * s, ay = ny * c - nx * s;
     for (const auto& d : directions) rays.push_back({o, ax * d[0] + ay * d[1] + nz * d[2]});
   }
-  std::vector<int> hits(rays.size());
-  std::vector<float> distance(rays.size());
+  std::vector<int>& hits = ctx.cull_hits;
+  std::vector<float>& distance = ctx.cull_distance;
+  hits.resize(rays.size());
+  distance.resize(rays.size());
   visibility_->FirstPatches(rays, emitter, hits.data(), distance.data());
   ctx.counters.cull_rays += static_cast<int64_t>(rays.size());
 

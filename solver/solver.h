@@ -50,6 +50,9 @@ struct TransferContext {
   uint32_t seen_epoch = 0;
   std::vector<int> candidates, met;
   std::vector<float> met_spacing;
+  std::vector<Segment> cull_rays;  // reused: 4,096 per shot
+  std::vector<int> cull_hits;
+  std::vector<float> cull_distance;
 };
 
 struct SurfaceResult {
