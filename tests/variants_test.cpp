@@ -25,8 +25,9 @@ constexpr bool kThreadSanitizer = false;
 #endif
 
 // Under ThreadSanitizer (10-20x slower) the same runs go at a coarser epsilon; agreement is
-// then looser, since the discretisation itself differs by about a percent.
-double Epsilon() { return kThreadSanitizer ? 3e-3 : 1e-4; }
+// then looser, since the discretisation itself differs by a few percent on the dim faces of
+// the Cornell blocks (3.7 % at epsilon 1e-3 and 8 threads; under 1 % at 1e-4).
+double Epsilon() { return kThreadSanitizer ? 3e-4 : 1e-4; }
 double Agreement() { return kThreadSanitizer ? 0.03 : 0.01; }
 
 struct Mechanisms {
