@@ -19,6 +19,7 @@ add_library(hrad_scenes STATIC
   polygon.cpp
   scene.cpp
   scene_json.cpp
+  scene_text.cpp
 )
 target_link_libraries(hrad_scenes PUBLIC nlohmann_json::nlohmann_json)
 # The office generators promise bit-identical scenes everywhere: no fused multiply-adds

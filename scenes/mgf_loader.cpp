@@ -6,22 +6,19 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string_view>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
 #include "scenes/polygon.h"
+#include "scenes/scene_text.h"
 
 namespace hrad {
 namespace {
@@ -40,30 +37,6 @@ constexpr size_t kMaxSurfaces = 5000000;    // surfaces in the scene
 constexpr int kMaxIncludes = 100000;        // files read, in all
 
 // --- Text ------------------------------------------------------------------------------
-
-// `what` names the file in messages ("scene file", "included file 'a.mgf'").
-std::string ReadText(const std::string& path, const std::string& what, const SourceLoc& loc) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw SceneError(loc, "cannot open " + what + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw SceneError(loc, "cannot open " + what + ": " +
-                              (fs::exists(path, ec) ? std::strerror(error) : "no such file"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw SceneError(loc, "cannot read " + what);
-  std::string s = text.str();
-  // Blank a UTF-8 byte-order mark, which would hide the first statement.
-  if (s.rfind("\xEF\xBB\xBF", 0) == 0) s.replace(0, 3, "   ");
-  // A NUL byte is no text (and C-string parsing would stop at it).
-  if (const size_t nul = s.find('\0'); nul != std::string::npos) {
-    const int line = 1 + static_cast<int>(std::count(s.begin(), s.begin() + nul, '\n'));
-    throw SceneError({path, line}, "a NUL byte: not a text file");
-  }
-  return s;
-}
 
 // `text` as a number if all of it spells one ("1.5abc" does not); may be infinite or NaN.
 std::optional<double> ParseNumber(std::string_view text) {
@@ -389,7 +362,7 @@ class MgfReader {
 
   void ReadFile(const std::string& path, const std::string& what, const SourceLoc& from,
                 int depth) {
-    const std::string text = ReadText(path, what, from);
+    const std::string text = ReadSceneText(path, what, from);
     const std::string file = path;
     const size_t xf_base = xf_.size();
     const size_t saved_base = xf_base_;

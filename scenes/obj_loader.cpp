@@ -11,13 +11,10 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -26,6 +23,8 @@
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
+
+#include "scenes/scene_text.h"
 
 namespace hrad {
 namespace {
@@ -36,30 +35,6 @@ namespace fs = std::filesystem;
 constexpr double kDefaultReflectance = 0.5;
 
 // --- Text ------------------------------------------------------------------------------
-
-// `what` names the file in messages ("scene file", "material library 'room.mtl'").
-std::string ReadFile(const std::string& path, const std::string& what, const SourceLoc& loc) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw SceneError(loc, "cannot open " + what + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw SceneError(loc, "cannot open " + what + ": " +
-                              (fs::exists(path, ec) ? std::strerror(error) : "no such file"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw SceneError(loc, "cannot read " + what);
-  std::string s = text.str();
-  // Blank a UTF-8 byte-order mark, which would hide the first statement.
-  if (s.rfind("\xEF\xBB\xBF", 0) == 0) s.replace(0, 3, "   ");
-  // A NUL byte is no text (and C-string parsing would stop at it).
-  if (const size_t nul = s.find('\0'); nul != std::string::npos) {
-    const int line = 1 + static_cast<int>(std::count(s.begin(), s.begin() + nul, '\n'));
-    throw SceneError({path, line}, "a NUL byte: not a text file");
-  }
-  return s;
-}
 
 // Lines as tinyobjloader splits them: "\n", "\r\n" and a lone "\r" each end one.
 class Lines {
@@ -178,7 +153,7 @@ void ScanColour(const std::vector<Word>& w, const std::string& file, int line,
 // One library's materials, in file order.
 std::vector<MtlMaterial> LoadMtl(const std::string& path, const std::string& what,
                                  const SourceLoc& loc) {
-  const std::string text = ReadFile(path, what, loc);
+  const std::string text = ReadSceneText(path, what, loc);
   std::vector<MtlMaterial> out;
   Lines lines(text);
   std::string_view line;
@@ -244,7 +219,7 @@ class ObjReader {
   explicit ObjReader(const std::string& path) : path_(path), builder_(SceneName(path)) {}
 
   Scene Read() {
-    std::string text = ReadFile(path_, "scene file", {path_});
+    std::string text = ReadSceneText(path_, "scene file", {path_});
     Scan(text);
     CrossCheck(text);
     for (const Face& f : faces_) AddFace(f);

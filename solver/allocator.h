@@ -58,6 +58,13 @@ class ElementAllocator {
     return static_cast<char*>(raw) + kHeaderBytes;
   }
   static void* RawOf(void* p) { return static_cast<char*>(p) - kHeaderBytes; }
+  // Takes a block `inner` made for this allocator: restamps it so that it comes back here.
+  void* Adopt(void* inner, size_t bytes) { return Stamp(RawOf(inner), bytes); }
+  // Hands a block this allocator adopted back to `inner`, which made it.
+  static void ReturnTo(ElementAllocator* inner, void* p, size_t bytes) {
+    static_cast<BlockHeader*>(RawOf(p))->owner = inner;
+    inner->Free(p, bytes);
+  }
   static ElementAllocator* OwnerOf(void* p) { return static_cast<BlockHeader*>(RawOf(p))->owner; }
 };
 

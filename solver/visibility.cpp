@@ -12,6 +12,33 @@
 namespace hrad {
 namespace {
 
+// A ray from origin along direction (not normalised: t is in its units), over [tnear, tfar].
+RTCRay MakeRay(const Vec3& origin, const Vec3& direction, float tnear, float tfar) {
+  RTCRay r;
+  r.org_x = static_cast<float>(origin.x);
+  r.org_y = static_cast<float>(origin.y);
+  r.org_z = static_cast<float>(origin.z);
+  r.dir_x = static_cast<float>(direction.x);
+  r.dir_y = static_cast<float>(direction.y);
+  r.dir_z = static_cast<float>(direction.z);
+  r.tnear = tnear;
+  r.tfar = tfar;
+  r.time = 0;
+  r.mask = ~0u;
+  r.id = 0;
+  r.flags = 0;
+  return r;
+}
+
+// A closest-hit query from origin along direction, to infinity.
+RTCRayHit MakeRayHit(const Vec3& origin, const Vec3& direction) {
+  RTCRayHit rh;
+  rh.ray = MakeRay(origin, direction, 0, INFINITY);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 // Fraction of a segment's length skipped at each end: the endpoints lie on the two patches,
 // which the filter ignores anyway; this only keeps Embree's float arithmetic off them.
 constexpr float kEndTrim = 1e-5f;
@@ -90,19 +117,7 @@ void Visibility::Occluded(std::span<const Segment> segments, int ignore_a, int i
     const size_t m = std::min(kBatch, segments.size() - base);
     for (size_t i = 0; i < m; ++i) {
       const Segment& s = segments[base + i];
-      RTCRay& r = rays[i];
-      r.org_x = static_cast<float>(s.x.x);
-      r.org_y = static_cast<float>(s.x.y);
-      r.org_z = static_cast<float>(s.x.z);
-      r.dir_x = static_cast<float>(s.y.x - s.x.x);
-      r.dir_y = static_cast<float>(s.y.y - s.x.y);
-      r.dir_z = static_cast<float>(s.y.z - s.x.z);
-      r.tnear = kEndTrim;
-      r.tfar = 1.0f - kEndTrim;
-      r.time = 0;
-      r.mask = ~0u;
-      r.id = 0;
-      r.flags = 0;
+      rays[i] = MakeRay(s.x, s.y - s.x, kEndTrim, 1.0f - kEndTrim);
     }
     rtcOccluded1M(scene_, &ctx.context, rays, static_cast<unsigned>(m), sizeof(RTCRay));
     for (size_t i = 0; i < m; ++i) blocked[base + i] = rays[i].tfar < 0 ? 1 : 0;
@@ -128,21 +143,7 @@ void Visibility::FirstPatches(std::span<const Segment> rays, int ignore, int* pa
     const size_t m = std::min(kBatch, rays.size() - base);
     for (size_t i = 0; i < m; ++i) {
       const Segment& s = rays[base + i];  // x: origin, y: direction
-      RTCRayHit& r = rh[i];
-      r.ray.org_x = static_cast<float>(s.x.x);
-      r.ray.org_y = static_cast<float>(s.x.y);
-      r.ray.org_z = static_cast<float>(s.x.z);
-      r.ray.dir_x = static_cast<float>(s.y.x);
-      r.ray.dir_y = static_cast<float>(s.y.y);
-      r.ray.dir_z = static_cast<float>(s.y.z);
-      r.ray.tnear = 0;
-      r.ray.tfar = INFINITY;
-      r.ray.time = 0;
-      r.ray.mask = ~0u;
-      r.ray.id = 0;
-      r.ray.flags = 0;
-      r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rh[i] = MakeRayHit(s.x, s.y);
     }
     rtcIntersect1M(scene_, &ctx.context, rh, static_cast<unsigned>(m), sizeof(RTCRayHit));
     for (size_t i = 0; i < m; ++i) {
@@ -156,22 +157,8 @@ void Visibility::FirstPatches(std::span<const Segment> rays, int ignore, int* pa
 RayHit Visibility::Intersect(const Vec3& origin, const Vec3& direction) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
   const Vec3 d = Normalize(direction);
-  rh.ray.org_x = static_cast<float>(origin.x);
-  rh.ray.org_y = static_cast<float>(origin.y);
-  rh.ray.org_z = static_cast<float>(origin.z);
-  rh.ray.dir_x = static_cast<float>(d.x);
-  rh.ray.dir_y = static_cast<float>(d.y);
-  rh.ray.dir_z = static_cast<float>(d.z);
-  rh.ray.tnear = 0;
-  rh.ray.tfar = INFINITY;
-  rh.ray.time = 0;
-  rh.ray.mask = ~0u;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = MakeRayHit(origin, d);
   rtcIntersect1(scene_, &ctx, &rh);
   RayHit out;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;

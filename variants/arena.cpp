@@ -10,8 +10,6 @@
 namespace hrad {
 namespace {
 
-constexpr size_t kAlign = 16;
-size_t RoundUp(size_t n) { return (n + kAlign - 1) & ~(kAlign - 1); }
 const void* ThisThread() {
   static thread_local char marker;
   return &marker;
@@ -19,18 +17,15 @@ const void* ThisThread() {
 
 }  // namespace
 
-ThreadArena::ThreadArena(size_t chunk_bytes) : chunk_bytes_(chunk_bytes) {}
-
-ThreadArena::~ThreadArena() {
-  for (void* c : chunks_) std::free(c);
-}
-
 void ThreadArena::DrainRemote() {
   void* raw = remote_.exchange(nullptr, std::memory_order_acquire);
   while (raw != nullptr) {
-    void* next = *static_cast<void**>(raw);
+    void* next = *static_cast<void**>(raw);  // the link overwrote the owner, not the size
     const size_t bytes = static_cast<BlockHeader*>(raw)->bytes;
-    FreeLocal(raw, RoundUp(bytes + kHeaderBytes));
+    void* p = static_cast<char*>(raw) + kHeaderBytes;
+    remote_bytes_.fetch_sub(static_cast<int64_t>(bytes), std::memory_order_relaxed);
+    remote_frees_.fetch_sub(1, std::memory_order_relaxed);
+    ReturnTo(&heap_, p, bytes);
     raw = next;
   }
 }
@@ -38,53 +33,14 @@ void ThreadArena::DrainRemote() {
 void* ThreadArena::Allocate(size_t bytes) {
   if (owner_thread_ == nullptr) owner_thread_ = ThisThread();
   if (remote_.load(std::memory_order_relaxed) != nullptr) DrainRemote();
-  const size_t total = RoundUp(bytes + kHeaderBytes);
-  ++local_.allocations;
-  local_.bytes_in_use += static_cast<int64_t>(bytes);
-  for (FreeList& f : free_lists_) {
-    if (f.bytes == total && f.head != nullptr) {
-      void* raw = f.head;
-      f.head = *static_cast<void**>(raw);
-      return Stamp(raw, bytes);
-    }
-  }
-  if (left_ < total) {
-    const size_t size = RoundUp(total > chunk_bytes_ ? total : chunk_bytes_);
-    void* c = std::aligned_alloc(kAlign, size);
-    if (c == nullptr) throw std::bad_alloc();
-    chunks_.push_back(c);
-    cursor_ = static_cast<char*>(c);
-    left_ = size;
-    local_.bytes_reserved += static_cast<int64_t>(size);
-  }
-  void* raw = cursor_;
-  cursor_ += total;
-  left_ -= total;
-  return Stamp(raw, bytes);
-}
-
-void ThreadArena::FreeLocal(void* raw, size_t total) {
-  for (FreeList& f : free_lists_) {
-    if (f.bytes == total) {
-      *static_cast<void**>(raw) = f.head;
-      f.head = raw;
-      return;
-    }
-  }
-  *static_cast<void**>(raw) = nullptr;
-  free_lists_.push_back({total, raw});
+  return Adopt(heap_.Allocate(bytes), bytes);
 }
 
 void ThreadArena::Free(void* p, size_t bytes) {
-  void* raw = RawOf(p);
-  if (owner_thread_ == ThisThread() || owner_thread_ == nullptr) {
-    ++local_.frees;
-    local_.bytes_in_use -= static_cast<int64_t>(bytes);
-    FreeLocal(raw, RoundUp(bytes + kHeaderBytes));
-    return;
-  }
+  if (owner_thread_ == ThisThread() || owner_thread_ == nullptr) return ReturnTo(&heap_, p, bytes);
   // Another thread's block: onto the owner's remote list (only pushes and take-all, so no
   // ABA problem).
+  void* raw = RawOf(p);
   remote_bytes_.fetch_add(static_cast<int64_t>(bytes), std::memory_order_relaxed);
   remote_frees_.fetch_add(1, std::memory_order_relaxed);
   void* head = remote_.load(std::memory_order_relaxed);
@@ -95,7 +51,7 @@ void ThreadArena::Free(void* p, size_t bytes) {
 }
 
 MemoryStats ThreadArena::Stats() const {
-  MemoryStats s = local_;
+  MemoryStats s = heap_.Stats();
   s.bytes_in_use -= remote_bytes_.load(std::memory_order_relaxed);
   s.frees += remote_frees_.load(std::memory_order_relaxed);
   return s;
@@ -104,17 +60,12 @@ MemoryStats ThreadArena::Stats() const {
 // The global heap forwards to a single-threaded arena under its lock.
 void* GlobalHeap::Allocate(size_t bytes) {
   std::lock_guard<InstrumentedMutex> lock(mutex_);
-  // The block is stamped by the arena; restamp it so frees come back through this lock.
-  void* p = heap_.Allocate(bytes);
-  return Stamp(RawOf(p), bytes);
+  return Adopt(heap_.Allocate(bytes), bytes);  // so that frees come back through this lock
 }
 
 void GlobalHeap::Free(void* p, size_t bytes) {
   std::lock_guard<InstrumentedMutex> lock(mutex_);
-  // Hand it to the arena as its own block again.
-  auto* h = reinterpret_cast<BlockHeader*>(RawOf(p));
-  h->owner = &heap_;
-  ElementAllocator::Release(p, bytes);
+  ReturnTo(&heap_, p, bytes);
 }
 
 MemoryStats GlobalHeap::Stats() const {
@@ -155,8 +106,10 @@ Arenas Arenas::Make(ArenaKind kind, int workers) {
     }
     return a;
   }
-  if (kind == ArenaKind::kGlobal) a.owned.push_back(std::make_unique<GlobalHeap>());
-  else a.owned.push_back(std::make_unique<SystemAllocator>());
+  if (kind == ArenaKind::kGlobal)
+    a.owned.push_back(std::make_unique<GlobalHeap>());
+  else
+    a.owned.push_back(std::make_unique<SystemAllocator>());
   a.per_worker.assign(workers, a.owned.back().get());
   return a;
 }

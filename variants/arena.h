@@ -13,13 +13,11 @@
 
 namespace hrad {
 
-// Owner thread: bump allocation and free lists without a lock. A block freed by another
-// thread goes onto the arena's lock-free remote list, which the owner takes back on its
-// next allocation.
+// Owner thread: a single-threaded arena, no lock. A block freed by another thread goes onto
+// the arena's lock-free remote list, which the owner takes back on its next allocation.
 class ThreadArena final : public ElementAllocator {
  public:
-  explicit ThreadArena(size_t chunk_bytes = size_t{2} << 20);
-  ~ThreadArena() override;
+  explicit ThreadArena(size_t chunk_bytes = size_t{2} << 20) : heap_(chunk_bytes) {}
   void* Allocate(size_t bytes) override;
   MemoryStats Stats() const override;
 
@@ -27,23 +25,13 @@ class ThreadArena final : public ElementAllocator {
   void Free(void* p, size_t bytes) override;
 
  private:
-  void FreeLocal(void* raw, size_t total);
   void DrainRemote();
 
-  size_t chunk_bytes_;
-  std::vector<void*> chunks_;
-  char* cursor_ = nullptr;
-  size_t left_ = 0;
-  struct FreeList {
-    size_t bytes;
-    void* head;
-  };
-  std::vector<FreeList> free_lists_;
-  MemoryStats local_;                     // owner's view
-  std::atomic<void*> remote_{nullptr};    // blocks freed by other threads
+  ArenaAllocator heap_;                   // the owner's
+  std::atomic<void*> remote_{nullptr};    // blocks freed by other threads (raw, linked)
   std::atomic<int64_t> remote_bytes_{0};  // their payload bytes, not yet drained
   std::atomic<int64_t> remote_frees_{0};
-  const void* owner_thread_ = nullptr;    // set on first allocation
+  const void* owner_thread_ = nullptr;  // set on first allocation
 };
 
 // One heap for all threads behind one lock of class `allocator`.
