@@ -38,27 +38,6 @@ constexpr int kMaxIncludes = 100000;        // files read, in all
 
 // --- Text ------------------------------------------------------------------------------
 
-// `text` as a number if all of it spells one ("1.5abc" does not); may be infinite or NaN.
-std::optional<double> ParseNumber(std::string_view text) {
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-') text.remove_prefix(1);
-  double x = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
-  if (text.empty() || ptr != end) return std::nullopt;
-  // Overflow or underflow: strtod gives the infinity or the tiny value.
-  if (ec == std::errc::result_out_of_range) return std::strtod(std::string(text).c_str(), nullptr);
-  if (ec != std::errc()) return std::nullopt;
-  return x;
-}
-
-std::optional<int> ParseInt(std::string_view text) {
-  int x = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
-  if (text.empty() || ptr != end || ec != std::errc()) return std::nullopt;
-  return x;
-}
-
 struct Word {
   std::string_view text;
   int line = 0;

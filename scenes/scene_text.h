@@ -1,7 +1,9 @@
-// Reading a text scene file (OBJ, MTL, MGF) whole, with the loaders' errors.
+// Text scene files (OBJ, MTL, MGF): reading one whole, with the loaders' errors, and numbers.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "scenes/scene.h"
 
@@ -11,5 +13,10 @@ namespace hrad {
 // cannot be opened or read (`what` names it: "scene file", "included file 'a.mgf'"), and at
 // the line of a NUL byte (not a text file).
 std::string ReadSceneText(const std::string& path, const std::string& what, const SourceLoc& loc);
+
+// `text` as a number if all of it spells one ("1.5abc" does not); may be infinite or NaN.
+std::optional<double> ParseNumber(std::string_view text);
+// `text` as an int if all of it spells one in range.
+std::optional<int> ParseInt(std::string_view text);
 
 }  // namespace hrad
