@@ -130,6 +130,9 @@ int RunSolve(SolveArgs a) {
   if (const std::string why = a.variant_options.Validate(); !why.empty()) throw UsageError(why);
   if (a.variant == "sequential" && a.variant_options.threads != 1)
     throw UsageError("the sequential variant runs on one thread (--threads 1)");
+  if (a.variant != "sequential" && a.options.order_seed != 0)
+    throw UsageError("--order-seed reorders sequential shooting; variant '" + a.variant +
+                     "' schedules its own");
   std::optional<Camera> camera_override;
   if (!a.camera.empty()) camera_override = ParseCamera(a.camera);
   Scene scene = LoadScene(a.scene);
@@ -242,6 +245,10 @@ int Main(int argc, char** argv) {
                       "Simulate every effect even where it cannot change the answer");
   cmd_solve->add_flag("--no-cull", no_cull,
                       "Transfer to every facing receiver (no culling of unseen ones)");
+  cmd_solve->add_option("--order-seed", solve.options.order_seed,
+                        "Sequential only: 0 shoots the largest unshot power first (the paper); "
+                        "N draws each shot among surfaces with at least half of it")
+      ->capture_default_str();
   cmd_solve->add_option("--max-elements", solve.options.max_elements, "Element budget")
       ->capture_default_str();
   cmd_solve->add_option("--max-shots", solve.options.max_shots, "Shooting iterations budget")

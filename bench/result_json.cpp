@@ -57,7 +57,8 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"convergence_target", o.convergence},
                  {"oracle", OracleName(o.oracle)},
                  {"force_all_effects", o.force_all_effects},
-                 {"cull", o.cull}};
+                 {"cull", o.cull},
+                 {"order_seed", o.order_seed}};
   const TransferCounters& c = stats.counters;
   j["stats"] = {{"wall_seconds", stats.wall_seconds},
                 {"convergence", stats.convergence},

@@ -2,6 +2,7 @@
 // of the seed.
 #include "scenes/office_scenes.h"
 
+#include "scenes/builtin.h"
 #include "scenes/office_layout.h"
 #include "scenes/office_storey.h"
 
@@ -37,6 +38,32 @@ Scene OfficeBuilding(const SceneParameters& params) {
   return MakeOfficeScene(ParseOfficeParams(params, true), true);
 }
 
+// One furnished office of a small generated floor, cut out with its own lights; its door
+// opens onto nothing.
+Scene OfficeRoom(const SceneParameters&) {
+  const Scene floor = MakeBuiltinScene(
+      "office-floor:rooms=1,furnished=1,clutter=0,bay=2.6,depth=3.2,tile=100,floor_tile=100,"
+      "panel=100");
+  const std::string prefix = "s0.office1.";
+  SceneBuilder sb("office-room");
+  for (const Material& m : floor.materials) sb.AddMaterial(m.name, m.reflectance, m.emission);
+  Bounds3 kept;
+  for (const Surface& f : floor.surfaces) {
+    if (f.name.compare(0, prefix.size(), prefix) != 0) continue;
+    sb.AddSurface(f.name, floor.materials[f.material].name, f.vertices);
+    for (const Vec3& v : f.vertices) kept.Add(v);
+  }
+  // Just inside the door (south wall, east half), looking across the desk.
+  const Vec3 size = kept.Extent();
+  Camera camera;
+  camera.position = {kept.lo.x + 0.7 * size.x, kept.lo.y + 0.5, kept.lo.z + 1.6};
+  camera.look_at = {kept.lo.x + 0.45 * size.x, kept.lo.y + 0.75 * size.y, kept.lo.z + 0.6};
+  camera.up = {0, 0, 1};
+  camera.fov_degrees = 70;
+  sb.SetCamera(camera);
+  return std::move(sb).Build();
+}
+
 }  // namespace
 
 std::vector<BuiltinScene> OfficeScenes() {
@@ -50,6 +77,11 @@ std::vector<BuiltinScene> OfficeScenes() {
        "office-floor storeys stacked on closed slabs, with a stairwell; 3 furnished floors "
        "by default (about 320,000 surfaces)",
        OfficeBuildingParameters(), OfficeBuilding},
+      {"office-room",
+       "one furnished office cut from a small office-floor: desk with drawers, chair, "
+       "bookcases, filing cabinet, whiteboard, one ceiling light; 388 surfaces, many touching "
+       "faces and centimetre gaps; its door opens onto nothing",
+       {}, OfficeRoom},
   };
 }
 

@@ -22,6 +22,11 @@ struct SolveOptions {
   OracleKind oracle = OracleKind::kKernel;
   bool force_all_effects = false;   // simulate every effect even where it cannot matter
   bool cull = true;  // skip receivers the emitter cannot see (see Solver::ShotReceivers)
+  // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
+  // first. Otherwise each shot takes a surface drawn, from this seed, among those with at
+  // least half the largest unshot power: another order a scheduler could have chosen, to
+  // measure how much the answer depends on the order alone.
+  int64_t order_seed = 0;
   int64_t max_elements = 50'000'000;  // refinement stops here (reported), memory guard
   int64_t max_shots = 10'000'000;     // shooting iterations guard (reported if hit)
 

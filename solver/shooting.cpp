@@ -3,10 +3,26 @@
 
 #include <algorithm>
 #include <chrono>
+#include <vector>
 
 #include "solver/sorted_list.h"
 
 namespace hrad {
+namespace {
+
+// SolveOptions::order_seed: a surface drawn among those with at least half the top key.
+int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot, std::vector<int>& candidates) {
+  candidates.clear();
+  const double floor = 0.5 * list.TopKey();
+  for (int id = 0; id < list.size(); ++id)
+    if (list.Key(id) >= floor) candidates.push_back(id);
+  uint64_t h = static_cast<uint64_t>(seed) * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(shot) * 0xbf58476d1ce4e5b9ull;
+  h = (h ^ (h >> 31)) * 0x94d049bb133111ebull;
+  h ^= h >> 29;
+  return candidates[h % candidates.size()];
+}
+
+}  // namespace
 
 SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
   using Clock = std::chrono::steady_clock;
@@ -26,14 +42,16 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
     return stats.initial_unshot > 0 ? 1 - std::max(0.0, list.Total()) / stats.initial_unshot : 1.0;
   };
   const double target = solver.options().convergence;
-  std::vector<int> receivers;
+  std::vector<int> receivers, candidates;
   while (convergence() < target) {
     if (stats.shooting_iterations >= solver.options().max_shots) {
       stats.stopped_at_max_shots = true;
       break;
     }
-    const int e = list.Top();
+    int e = list.Top();
     if (e < 0 || list.TopKey() <= 0) break;
+    if (solver.options().order_seed != 0)
+      e = PerturbedTop(list, solver.options().order_seed, stats.shooting_iterations, candidates);
     Element* emitter = solver.root(e);
     solver.Flush(e, emitter);  // its subtree is read as the emitter
     solver.ShotReceivers(e, emitter, stats.shooting_iterations, ctx, receivers);

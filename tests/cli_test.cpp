@@ -71,6 +71,7 @@ TEST(Cli, SolveWritesResultPictureAndMesh) {
   EXPECT_EQ(j["scene"]["point_lights"], 1);
   EXPECT_EQ(j["config"]["variant"], "sequential");
   EXPECT_EQ(j["config"]["order"], 2);
+  EXPECT_EQ(j["config"]["order_seed"], 0);
   EXPECT_GE(j["stats"]["convergence"].get<double>(), 0.999);
   EXPECT_TRUE(j["effects"]["direct_light"].get<bool>());
   // The bulb is above the emitter plate, which shadows the receiver from it completely.
@@ -170,6 +171,10 @@ TEST(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(Hrad("solve furnace:reflectance=1").status, 2);
   EXPECT_EQ(Hrad("solve furnace:colour=3").status, 2);
   EXPECT_EQ(Hrad("frobnicate").status, 2);
+  EXPECT_EQ(Hrad("solve cornell --order-seed -1").status, 2);
+  const CommandRun seeded = Hrad("solve cornell --variant transfer --threads 2 --order-seed 1");
+  EXPECT_EQ(seeded.status, 2);
+  EXPECT_NE(seeded.output.find("--order-seed"), std::string::npos) << seeded.output;
   const fs::path out = Dir() / "nodir" / "x" / "r.json";
   const CommandRun r = Hrad("solve parallel-plates --json " + out.string());
   EXPECT_EQ(r.status, 2);
@@ -179,7 +184,8 @@ TEST(Cli, BadUsageExitsTwo) {
 TEST(Cli, ScenesListsTheBuiltins) {
   const CommandRun r = Hrad("scenes");
   ASSERT_EQ(r.status, 0);
-  for (const char* name : {"cornell", "furnace", "parallel-plates", "perpendicular-plates"})
+  for (const char* name : {"cornell", "furnace", "parallel-plates", "perpendicular-plates",
+                           "office-floor", "office-building", "office-room"})
     EXPECT_NE(r.output.find(name), std::string::npos) << name;
   EXPECT_EQ(Hrad("--help").status, 0);
 }

@@ -548,5 +548,32 @@ TEST(OfficeScenes, CameraLooksAtADeskFromInsideAnOffice) {
   EXPECT_LT(c.look_at.z, c.position.z);
 }
 
+// office-room: one furnished office of a small floor, cut out with its light, for the tests
+// and quick runs; the camera stands inside it.
+TEST(OfficeScenes, OfficeRoomIsOneFurnishedOffice) {
+  const Scene s = MakeBuiltinScene("office-room");
+  EXPECT_EQ(s.surfaces.size(), 388u);
+  EXPECT_EQ(s.EmitterCount(), 1);
+  Bounds3 bounds;
+  std::set<std::string> items;
+  for (const Surface& f : s.surfaces) {
+    ASSERT_EQ(f.name.rfind("s0.office1.", 0), 0u) << f.name;
+    items.insert(f.name.substr(11, f.name.find('.', 11) - 11));
+    for (const Vec3& v : f.vertices) bounds.Add(v);
+  }
+  for (const char* item : {"desk0", "bookcase1", "bookcase2", "cabinet3", "whiteboard4", "floor",
+                           "ceiling", "light0"})
+    EXPECT_EQ(items.count(item), 1u) << item;
+  ASSERT_TRUE(s.camera.has_value());
+  for (const Vec3& p : {s.camera->position, s.camera->look_at}) {
+    EXPECT_GT(p.x, bounds.lo.x);
+    EXPECT_LT(p.x, bounds.hi.x);
+    EXPECT_GT(p.y, bounds.lo.y);
+    EXPECT_LT(p.y, bounds.hi.y);
+    EXPECT_GT(p.z, bounds.lo.z);
+    EXPECT_LT(p.z, bounds.hi.z);
+  }
+}
+
 }  // namespace
 }  // namespace hrad

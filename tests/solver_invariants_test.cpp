@@ -211,5 +211,45 @@ TEST(Stability, ThinTouchingFurnitureStaysBoundedAtOrder3) {
     }
 }
 
+// SolveOptions::order_seed draws each shot among the surfaces with at least half the
+// largest unshot power: a reproducible other order, which still converges and keeps energy.
+TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
+  SolveOptions o;
+  o.epsilon = 1e-4;
+  const auto paper = testing::Solve(MakeBuiltinScene("cornell"), o);
+  o.order_seed = 7;
+  const auto a = testing::Solve(MakeBuiltinScene("cornell"), o);
+  const auto b = testing::Solve(MakeBuiltinScene("cornell"), o);
+  EXPECT_GE(a.stats.convergence, o.convergence);
+  bool reordered = a.stats.shooting_iterations != paper.stats.shooting_iterations;
+  for (size_t i = 0; i < paper.surfaces.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(a.surfaces[i].radiosity[c], b.surfaces[i].radiosity[c]);  // same seed, same bits
+      reordered |= a.surfaces[i].radiosity[c] != paper.surfaces[i].radiosity[c];
+      const double want = paper.surfaces[i].radiosity[c];
+      if (want < 1e-3 * paper.surfaces[0].radiosity[0]) continue;  // black channels
+      EXPECT_NEAR(a.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
+    }
+  EXPECT_TRUE(reordered);
+}
+
+// On the mesh geometry alone forces (epsilon 1: the oracle refines nothing) the answer
+// does not depend on the shooting order, surface by surface, once converged: the premise of
+// the variants test's fixed-mesh office.
+TEST(ShootingOrder, FixedMeshAnswerIsOrderIndependent) {
+  SolveOptions o;
+  o.epsilon = 1;
+  o.convergence = 0.9999;
+  const auto paper = testing::Solve(testing::FurnishedOfficeRoom(), o);
+  o.order_seed = 3;
+  const auto other = testing::Solve(testing::FurnishedOfficeRoom(), o);
+  EXPECT_EQ(other.stats.elements, paper.stats.elements);
+  for (size_t i = 0; i < paper.surfaces.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double want = paper.surfaces[i].radiosity[c];
+      EXPECT_NEAR(other.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
+    }
+}
+
 }  // namespace
 }  // namespace hrad

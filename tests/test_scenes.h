@@ -132,17 +132,6 @@ inline double RelativeError(double got, double want) {
 // One furnished office of a generated floor, cut out with its own light: desk with drawers,
 // chair, bookcases, filing cabinet, whiteboard (hundreds of touching faces, thin strips,
 // small gaps), its door left open. The hard case for near-field transport.
-inline Scene FurnishedOfficeRoom() {
-  const Scene floor = MakeBuiltinScene(
-      "office-floor:rooms=1,furnished=1,clutter=0,bay=2.6,depth=3.2,tile=100,floor_tile=100,"
-      "panel=100");
-  const std::string prefix = "s0.office1.";
-  SceneBuilder sb("furnished-office-room");
-  for (const Material& m : floor.materials) sb.AddMaterial(m.name, m.reflectance, m.emission);
-  for (const Surface& f : floor.surfaces)
-    if (f.name.compare(0, prefix.size(), prefix) == 0)
-      sb.AddSurface(f.name, floor.materials[f.material].name, f.vertices);
-  return std::move(sb).Build();
-}
+inline Scene FurnishedOfficeRoom() { return MakeBuiltinScene("office-room"); }
 
 }  // namespace hrad::testing

@@ -98,10 +98,12 @@ Outcome RunWithWatchdog(Scene scene, const SolveOptions& so, const std::string& 
 }
 
 // The scenes every case runs: the Cornell box, a closed box with an occluder (energy), and a
-// small furnished office (desk with drawers, chair, bookcases, cabinet; many touching faces).
+// small furnished office (desk with drawers, chair, bookcases, cabinet; many touching faces),
+// twice: refined by the oracle ("office"), and on the mesh geometry alone forces
+// ("office_fixed_mesh", below).
 Scene SceneNamed(const std::string& name) {
   if (name == "cornell") return MakeBuiltinScene("cornell");
-  if (name == "office") return testing::FurnishedOfficeRoom();
+  if (name == "office" || name == "office_fixed_mesh") return testing::FurnishedOfficeRoom();
   return testing::BoxWithOccluder();
 }
 SolveOptions OptionsFor(const std::string& name) {
@@ -111,16 +113,28 @@ SolveOptions OptionsFor(const std::string& name) {
     so.epsilon = kThreadSanitizer ? 3e-3 : 1e-3;
     so.convergence = 0.99;
   }
+  if (name == "office_fixed_mesh") {
+    // Epsilon 1: the oracle refines nothing, and the elements are those geometry alone
+    // forces (pairs split until their samples see each other), the same in any shooting
+    // order. Every variant then solves one discrete system, and only the convergence
+    // separates the answers: at 0.9999 the sequential answer reordered (order_seed) moves
+    // no surface by more than 0.66 %, against 2.3 % at 0.999 (light left unshot inside the
+    // drawers).
+    so.epsilon = 1;
+    so.convergence = 0.9999;
+  }
   return so;
 }
 
-// The furnished office is checked surface by surface where the light is: every surface
-// carrying at least 1 % of the room's power (area times radiosity) agrees within 2 %, and the
-// power-weighted mean deviation is under 0.5 %. Not every surface within 1 %: the faces in narrow
-// gaps (the backs of the whiteboard and bookcases, 3 cm from the wall; drawer faces) are lit
-// through slits, and there the sequential answer itself moves by 20-35 % between epsilon
-// and epsilon / 3; a different shooting order lands elsewhere in that error (measured up
-// to 4.5 %). A lost or doubled transfer shows in the weighted mean and the energy.
+// The refined furnished office is checked surface by surface where the light is: every
+// surface carrying at least 1 % of the room's power (area times radiosity) agrees within 2 %,
+// and the power-weighted mean deviation is under 0.5 %. Not every surface within 1 %: the
+// oracle refines each shot by its own unshot radiosity, so the mesh, and with it the answer
+// on small and slit-lit faces, depends on the shooting order. At epsilon 1e-3 and convergence
+// 0.999 the sequential solver itself, reordered (SolveOptions::order_seed), moves 173 of the
+// 1,164 surface channels by more than 1 % (up to 9.5 %; 0.62 % on the surfaces with 1 % of
+// the power), and the emitter variant on 8 threads 145 (README, "Does the answer depend on
+// the shooting order?"). The fixed-mesh office holds every surface to 1 %.
 void ExpectOfficeAgrees(const Outcome& got, const Outcome& ref) {
   for (int ch = 0; ch < 3; ++ch) {
     double total = 0, weighted = 0;
@@ -158,9 +172,9 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   vo.lures = c.mech.lures;
   vo.arena = c.mech.arena;
   vo.queue = c.mech.queue;
-  for (const std::string scene_name : {"cornell", "box", "office"}) {
-    // ThreadSanitizer runs the office (its slowest scene) at two threads only.
-    if (scene_name == "office" && kThreadSanitizer && c.threads != 2) continue;
+  for (const std::string scene_name : {"cornell", "box", "office", "office_fixed_mesh"}) {
+    // ThreadSanitizer runs the offices (its slowest scenes) at two threads only.
+    if (scene_name.starts_with("office") && kThreadSanitizer && c.threads != 2) continue;
     const Scene scene = SceneNamed(scene_name);
     const SolveOptions so = OptionsFor(scene_name);
     const Outcome& ref = Reference(scene_name);
@@ -171,13 +185,19 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
       ExpectOfficeAgrees(got, ref);
       continue;
     }
+    // Black channels aside (the Cornell box's coloured walls); the office has none.
+    const double black = scene_name == "office_fixed_mesh" ? 0.0 : 1e-3 * ref.surfaces[0].radiosity[0];
     for (size_t i = 0; i < ref.surfaces.size(); ++i)
       for (int ch = 0; ch < 3; ++ch) {
         const double want = ref.surfaces[i].radiosity[ch];
-        if (want < 1e-3 * ref.surfaces[0].radiosity[0]) continue;  // black channels
+        if (want <= black) continue;
         EXPECT_NEAR(got.surfaces[i].radiosity[ch], want, Agreement() * want)
             << scene_name << " " << ref.surfaces[i].name << " channel " << ch;
       }
+    if (scene_name == "office_fixed_mesh") {  // the door is open: nothing gained
+      for (int ch = 0; ch < 3; ++ch)
+        EXPECT_LE(got.energy.absorbed[ch] + got.energy.unshot[ch], 1.005 * got.energy.emitted[ch]);
+    }
     if (scene_name == "box") {  // closed: absorbed + unshot = emitted
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(got.energy.absorbed[ch] + got.energy.unshot[ch], got.energy.emitted[ch],

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Per-surface comparison of two hrad result JSONs of the same scene.
+
+    compare_surfaces.py REFERENCE.json OTHER.json [--tolerance 0.01] [--worst 10]
+
+For every surface and channel with radiosity in the reference, the relative deviation
+|B_other - B_ref| / B_ref. Prints how many exceed the tolerance, the worst deviation among
+surfaces by their share of the scene's power (area x radiosity), the power-weighted mean
+deviation, and the worst surfaces. Standard library only.
+"""
+import argparse
+import json
+import sys
+
+BANDS = [(0.01, ">= 1 %"), (0.001, ">= 0.1 %"), (0.0, "all")]
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            result = json.load(f)
+        return {s["name"]: s for s in result["surfaces"]}, result
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        sys.exit(f"compare_surfaces: {path}: not an hrad result with surfaces ({err})")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("reference")
+    parser.add_argument("other")
+    parser.add_argument("--tolerance", type=float, default=0.01)
+    parser.add_argument("--worst", type=int, default=10)
+    args = parser.parse_args()
+    ref, ref_result = load(args.reference)
+    other, other_result = load(args.other)
+    if set(ref) != set(other):
+        sys.exit("compare_surfaces: the results have different surfaces")
+
+    rows = []  # (deviation, power share, name, channel)
+    weighted = [0.0, 0.0, 0.0]
+    total = [0.0, 0.0, 0.0]
+    for name, s in ref.items():
+        for c in range(3):
+            total[c] += s["area"] * s["radiosity"][c]
+    for name, s in ref.items():
+        for c in range(3):
+            want = s["radiosity"][c]
+            have = other[name]["radiosity"][c]
+            weighted[c] += s["area"] * abs(have - want)
+            if want > 0:
+                rows.append((abs(have - want) / want, s["area"] * want / total[c], name, c))
+
+    def describe(result):
+        cfg = result.get("config", {})
+        return (f"{cfg.get('variant', '?')} x{cfg.get('threads', '?')}, epsilon "
+                f"{cfg.get('epsilon', '?')}, convergence {result['stats']['convergence']:.6f}"
+                f", order seed {cfg.get('order_seed', 0)}")
+
+    print(f"reference: {args.reference}: {describe(ref_result)}")
+    print(f"other:     {args.other}: {describe(other_result)}")
+    over = sum(1 for r in rows if r[0] > args.tolerance)
+    print(f"{len(rows)} surface channels, {over} beyond {100 * args.tolerance:g} %")
+    for floor, label in BANDS:
+        band = [r for r in rows if r[1] >= floor]
+        worst = max((r[0] for r in band), default=0.0)
+        print(f"  power share {label:>9}: {len(band):5d} channels, worst {100 * worst:7.3f} %")
+    mean = max(w / t for w, t in zip(weighted, total) if t > 0)
+    print(f"power-weighted mean deviation (worst channel): {100 * mean:.4f} %")
+    rows.sort(reverse=True)
+    for dev, share, name, c in rows[: args.worst]:
+        print(f"  {100 * dev:8.3f} %  share {100 * share:8.5f} %  {name} [{'RGB'[c]}]")
+
+
+if __name__ == "__main__":
+    main()
