@@ -38,7 +38,7 @@ Scene OfficeBuilding(const SceneParameters& params) {
   return MakeOfficeScene(ParseOfficeParams(params, true), true);
 }
 
-// One furnished office of a small generated floor, cut out with its own lights; its door
+// One furnished office of a small generated floor, cut out with its own light; its door
 // opens onto nothing.
 Scene OfficeRoom(const SceneParameters&) {
   const Scene floor = MakeBuiltinScene(

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <vector>
 
 #include "solver/sorted_list.h"
@@ -11,12 +12,14 @@ namespace hrad {
 namespace {
 
 // SolveOptions::order_seed: a surface drawn among those with at least half the top key.
-int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot, std::vector<int>& candidates) {
+int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot,
+                 std::vector<int>& candidates) {
   candidates.clear();
   const double floor = 0.5 * list.TopKey();
   for (int id = 0; id < list.size(); ++id)
     if (list.Key(id) >= floor) candidates.push_back(id);
-  uint64_t h = static_cast<uint64_t>(seed) * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(shot) * 0xbf58476d1ce4e5b9ull;
+  uint64_t h = static_cast<uint64_t>(seed) * 0x9e3779b97f4a7c15ull +
+               static_cast<uint64_t>(shot) * 0xbf58476d1ce4e5b9ull;
   h = (h ^ (h >> 31)) * 0x94d049bb133111ebull;
   h ^= h >> 29;
   return candidates[h % candidates.size()];

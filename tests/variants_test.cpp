@@ -117,11 +117,11 @@ SolveOptions OptionsFor(const std::string& name) {
     // Epsilon 1: the oracle refines nothing, and the elements are those geometry alone
     // forces (pairs split until their samples see each other), the same in any shooting
     // order. Every variant then solves one discrete system, and only the convergence
-    // separates the answers: at 0.9999 the sequential answer reordered (order_seed) moves
-    // no surface by more than 0.66 %, against 2.3 % at 0.999 (light left unshot inside the
-    // drawers).
+    // separates the answers: at 0.99999 the sequential answer reordered (order_seed) moves
+    // no surface by more than 0.2 %, against 0.66 % at 0.9999 and 2.3 % at 0.999 (light left
+    // unshot inside the drawers). ThreadSanitizer, with 3 % agreement, stops at 0.9999.
     so.epsilon = 1;
-    so.convergence = 0.9999;
+    so.convergence = kThreadSanitizer ? 0.9999 : 0.99999;
   }
   return so;
 }
@@ -131,10 +131,10 @@ SolveOptions OptionsFor(const std::string& name) {
 // and the power-weighted mean deviation is under 0.5 %. Not every surface within 1 %: the
 // oracle refines each shot by its own unshot radiosity, so the mesh, and with it the answer
 // on small and slit-lit faces, depends on the shooting order. At epsilon 1e-3 and convergence
-// 0.999 the sequential solver itself, reordered (SolveOptions::order_seed), moves 173 of the
-// 1,164 surface channels by more than 1 % (up to 9.5 %; 0.62 % on the surfaces with 1 % of
-// the power), and the emitter variant on 8 threads 145 (README, "Does the answer depend on
-// the shooting order?"). The fixed-mesh office holds every surface to 1 %.
+// 0.999 the sequential solver itself, reordered (SolveOptions::order_seed), moves 127-173 of
+// the 1,164 surface channels by more than 1 % (up to 17 %; 0.62 % on the surfaces with 1 % of
+// the power), and the emitter variant on 8 threads 145-180 (README, "Does the answer depend
+// on the shooting order?"). The fixed-mesh office holds every surface to 1 %.
 void ExpectOfficeAgrees(const Outcome& got, const Outcome& ref) {
   for (int ch = 0; ch < 3; ++ch) {
     double total = 0, weighted = 0;
@@ -186,7 +186,8 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
       continue;
     }
     // Black channels aside (the Cornell box's coloured walls); the office has none.
-    const double black = scene_name == "office_fixed_mesh" ? 0.0 : 1e-3 * ref.surfaces[0].radiosity[0];
+    const double black =
+        scene_name == "office_fixed_mesh" ? 0.0 : 1e-3 * ref.surfaces[0].radiosity[0];
     for (size_t i = 0; i < ref.surfaces.size(); ++i)
       for (int ch = 0; ch < 3; ++ch) {
         const double want = ref.surfaces[i].radiosity[ch];
