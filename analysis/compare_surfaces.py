@@ -6,7 +6,8 @@
 For every surface and channel with radiosity in the reference, the relative deviation
 |B_other - B_ref| / B_ref. Prints how many exceed the tolerance, the worst deviation among
 surfaces by their share of the scene's power (area x radiosity), the power-weighted mean
-deviation, and the worst surfaces. Standard library only.
+deviation, and the worst surfaces. Channels black in the reference have no relative
+deviation; they count in the weighted mean only. Standard library only.
 """
 import argparse
 import json
@@ -19,7 +20,10 @@ def load(path):
     try:
         with open(path) as f:
             result = json.load(f)
-        return {s["name"]: s for s in result["surfaces"]}, result
+        surfaces = {s["name"]: s for s in result["surfaces"]}
+        if "name" not in result["scene"] or "convergence" not in result["stats"]:
+            raise KeyError("scene.name or stats.convergence")
+        return surfaces, result
     except (OSError, ValueError, KeyError, TypeError) as err:
         sys.exit(f"compare_surfaces: {path}: not an hrad result with surfaces ({err})")
 
@@ -33,13 +37,16 @@ def main():
     args = parser.parse_args()
     ref, ref_result = load(args.reference)
     other, other_result = load(args.other)
+    if ref_result["scene"]["name"] != other_result["scene"]["name"]:
+        sys.exit("compare_surfaces: the results are of different scenes: "
+                 f"{ref_result['scene']['name']} and {other_result['scene']['name']}")
     if set(ref) != set(other):
         sys.exit("compare_surfaces: the results have different surfaces")
 
     rows = []  # (deviation, power share, name, channel)
     weighted = [0.0, 0.0, 0.0]
     total = [0.0, 0.0, 0.0]
-    for name, s in ref.items():
+    for s in ref.values():
         for c in range(3):
             total[c] += s["area"] * s["radiosity"][c]
     for name, s in ref.items():
@@ -64,7 +71,7 @@ def main():
         band = [r for r in rows if r[1] >= floor]
         worst = max((r[0] for r in band), default=0.0)
         print(f"  power share {label:>9}: {len(band):5d} channels, worst {100 * worst:7.3f} %")
-    mean = max(w / t for w, t in zip(weighted, total) if t > 0)
+    mean = max((w / t for w, t in zip(weighted, total) if t > 0), default=0.0)
     print(f"power-weighted mean deviation (worst channel): {100 * mean:.4f} %")
     rows.sort(reverse=True)
     for dev, share, name, c in rows[: args.worst]:

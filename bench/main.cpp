@@ -247,7 +247,8 @@ int Main(int argc, char** argv) {
                       "Transfer to every facing receiver (no culling of unseen ones)");
   cmd_solve->add_option("--order-seed", solve.options.order_seed,
                         "Sequential only: 0 shoots the largest unshot power first (the paper); "
-                        "N draws each shot among surfaces with at least half of it")
+                        "N draws each shot, from seed N, among the surfaces with at least half "
+                        "the largest unshot power")
       ->capture_default_str();
   cmd_solve->add_option("--max-elements", solve.options.max_elements, "Element budget")
       ->capture_default_str();

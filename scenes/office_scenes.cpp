@@ -2,7 +2,6 @@
 // of the seed.
 #include "scenes/office_scenes.h"
 
-#include "scenes/builtin.h"
 #include "scenes/office_layout.h"
 #include "scenes/office_storey.h"
 
@@ -41,9 +40,13 @@ Scene OfficeBuilding(const SceneParameters& params) {
 // One furnished office of a small generated floor, cut out with its own light; its door
 // opens onto nothing.
 Scene OfficeRoom(const SceneParameters&) {
-  const Scene floor = MakeBuiltinScene(
-      "office-floor:rooms=1,furnished=1,clutter=0,bay=2.6,depth=3.2,tile=100,floor_tile=100,"
-      "panel=100");
+  SceneParameters small;
+  for (const SceneParameter& p : OfficeFloorParameters()) small[p.name] = p.default_value;
+  const SceneParameters room = {{"rooms", "1"},        {"furnished", "1"}, {"clutter", "0"},
+                                {"bay", "2.6"},        {"depth", "3.2"},   {"tile", "100"},
+                                {"floor_tile", "100"}, {"panel", "100"}};
+  for (const auto& [key, value] : room) small[key] = value;
+  const Scene floor = MakeOfficeScene(ParseOfficeParams(small, false), false);
   const std::string prefix = "s0.office1.";
   SceneBuilder sb("office-room");
   for (const Material& m : floor.materials) sb.AddMaterial(m.name, m.reflectance, m.emission);
@@ -81,7 +84,8 @@ std::vector<BuiltinScene> OfficeScenes() {
        "one furnished office cut from a small office-floor: desk with drawers, chair, "
        "bookcases, filing cabinet, whiteboard, one ceiling light; 388 surfaces, many touching "
        "faces and centimetre gaps; its door opens onto nothing",
-       {}, OfficeRoom},
+       {},
+       OfficeRoom},
   };
 }
 

@@ -1,6 +1,7 @@
 // The office-floor and office-building built-in scenes: Soda-Hall-like storeys of offices,
 // labs and a lecture room along corridors, with flush ceiling lights and (optionally)
-// furniture, generated deterministically from a seed.
+// furniture, generated deterministically from a seed; and office-room, one furnished
+// office cut from a small floor.
 #pragma once
 
 #include <vector>
@@ -16,7 +17,7 @@ namespace hrad {
 // surface bounds, for tests.
 Scene MakeOfficeScene(const OfficeParams& p, bool building, OfficeGeometry* geometry = nullptr);
 
-// office-floor and office-building, for the registry.
+// office-floor, office-building and office-room, for the registry.
 std::vector<BuiltinScene> OfficeScenes();
 
 }  // namespace hrad

@@ -4,19 +4,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/hash.h"
 #include "solver/solver.h"
 
 namespace hrad {
 namespace {
 
-uint64_t Mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 double Unit(uint64_t& h) {
-  h = Mix(h);
+  h = SplitMix64(h);
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
@@ -62,7 +57,7 @@ void Solver::ShotReceivers(int emitter, const Element* emitter_root, int64_t sho
   const Vec3 nz = ge.normal;
   const Vec3 nx = Normalize(ge.edge_u);
   const Vec3 ny = Cross(nz, nx);
-  uint64_t h = Mix(static_cast<uint64_t>(emitter) * 0x9e37ull + static_cast<uint64_t>(shot));
+  uint64_t h = SplitMix64(static_cast<uint64_t>(emitter) * 0x9e37ull + static_cast<uint64_t>(shot));
   std::vector<Segment>& rays = ctx.cull_rays;
   rays.clear();
   rays.reserve(kPointGrid * kPointGrid * kDirectionGrid * kDirectionGrid);

@@ -25,7 +25,8 @@ struct SolveOptions {
   // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
   // first. Otherwise each shot takes a surface drawn, from this seed, among those with at
   // least half the largest unshot power: another order a scheduler could have chosen, to
-  // measure how much the answer depends on the order alone.
+  // measure how much the answer depends on the order alone. Read by sequential shooting
+  // (RunShooting) only; the parallel variants schedule their own (the CLI rejects both).
   int64_t order_seed = 0;
   int64_t max_elements = 50'000'000;  // refinement stops here (reported), memory guard
   int64_t max_shots = 10'000'000;     // shooting iterations guard (reported if hit)

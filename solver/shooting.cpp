@@ -6,22 +6,19 @@
 #include <cstdint>
 #include <vector>
 
+#include "solver/check.h"
+#include "solver/hash.h"
 #include "solver/sorted_list.h"
 
 namespace hrad {
 namespace {
 
 // SolveOptions::order_seed: a surface drawn among those with at least half the top key.
-int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot,
-                 std::vector<int>& candidates) {
-  candidates.clear();
-  const double floor = 0.5 * list.TopKey();
-  for (int id = 0; id < list.size(); ++id)
-    if (list.Key(id) >= floor) candidates.push_back(id);
-  uint64_t h = static_cast<uint64_t>(seed) * 0x9e3779b97f4a7c15ull +
-               static_cast<uint64_t>(shot) * 0xbf58476d1ce4e5b9ull;
-  h = (h ^ (h >> 31)) * 0x94d049bb133111ebull;
-  h ^= h >> 29;
+int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot, std::vector<int>& candidates) {
+  list.CollectAtLeast(0.5 * list.TopKey(), &candidates);
+  HRAD_CHECK(!candidates.empty());
+  const uint64_t h =
+      SplitMix64(static_cast<uint64_t>(seed) ^ SplitMix64(static_cast<uint64_t>(shot)));
   return candidates[h % candidates.size()];
 }
 
@@ -52,7 +49,7 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
       break;
     }
     int e = list.Top();
-    if (e < 0 || list.TopKey() <= 0) break;
+    if (e < 0 || !(list.TopKey() > 0)) break;
     if (solver.options().order_seed != 0)
       e = PerturbedTop(list, solver.options().order_seed, stats.shooting_iterations, candidates);
     Element* emitter = solver.root(e);

@@ -1,6 +1,7 @@
 // Indexed max-heap.
 #include "solver/sorted_list.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace hrad {
@@ -20,6 +21,21 @@ void SortedList::Update(int id, double key) {
 void SortedList::Resum() {
   total_ = 0;
   for (double k : key_) total_ += k;
+}
+
+void SortedList::CollectAtLeast(double floor, std::vector<int>* ids) const {
+  ids->clear();
+  const int n = static_cast<int>(heap_.size());
+  if (n == 0 || !(key_[heap_[0]] >= floor)) return;
+  std::vector<int> stack = {0};
+  while (!stack.empty()) {
+    const int pos = stack.back();
+    stack.pop_back();
+    ids->push_back(heap_[pos]);
+    for (const int child : {2 * pos + 1, 2 * pos + 2})
+      if (child < n && key_[heap_[child]] >= floor) stack.push_back(child);
+  }
+  std::sort(ids->begin(), ids->end());
 }
 
 void SortedList::Swap(int i, int j) {

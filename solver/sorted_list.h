@@ -18,6 +18,9 @@ class SortedList {
   // The id with the largest key (ties: the smaller id, so runs are deterministic).
   int Top() const { return heap_.empty() ? -1 : heap_[0]; }
   double TopKey() const { return heap_.empty() ? 0.0 : key_[heap_[0]]; }
+  // The ids whose key is at least `floor`, in increasing id order (O(k log k) for k of them:
+  // the heap is walked only where keys reach the floor).
+  void CollectAtLeast(double floor, std::vector<int>* ids) const;
   // Sum of all keys, maintained incrementally (re-summed exactly by Resum()).
   double Total() const { return total_; }
   void Resum();

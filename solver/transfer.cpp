@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "solver/check.h"
+#include "solver/hash.h"
 #include "solver/kernel.h"
 #include "solver/near_cells.h"
 #include "solver/quadrature.h"
@@ -63,13 +64,6 @@ int ElementCorners(Shape shape, const ElementFrame& f, Vec3* c) {
 }  // namespace
 
 namespace {
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 uint64_t HashElement(uint64_t h, const Element& e) {
   uint64_t s, t;

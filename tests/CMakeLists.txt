@@ -26,6 +26,7 @@ hrad_add_test(basis_test hrad_solver)
 hrad_add_test(quadrature_test hrad_solver)
 hrad_add_test(kernel_test hrad_solver)
 hrad_add_test(near_cells_test hrad_solver)
+hrad_add_test(sorted_list_test hrad_solver)
 hrad_add_test(exact_answers_test hrad_solver)
 hrad_add_test(solver_invariants_test hrad_solver)
 

@@ -85,6 +85,13 @@ TEST(Cli, SolveWritesResultPictureAndMesh) {
   EXPECT_EQ(Read(ply).substr(0, 4), "ply\n");
 }
 
+TEST(Cli, OrderSeedIsRecorded) {
+  const fs::path json = Dir() / "seeded.json";
+  const CommandRun r = Hrad("solve cornell -q --epsilon 1e-2 --order-seed 5 --json " + json.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(Read(json))["config"]["order_seed"], 5);
+}
+
 TEST(Cli, SameInputGivesByteIdenticalSurfaces) {
   const fs::path a = Dir() / "a.json", b = Dir() / "b.json";
   ASSERT_EQ(Hrad("solve cornell -q --json " + a.string()).status, 0);
@@ -171,7 +178,9 @@ TEST(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(Hrad("solve furnace:reflectance=1").status, 2);
   EXPECT_EQ(Hrad("solve furnace:colour=3").status, 2);
   EXPECT_EQ(Hrad("frobnicate").status, 2);
-  EXPECT_EQ(Hrad("solve cornell --order-seed -1").status, 2);
+  const CommandRun negative = Hrad("solve cornell --order-seed -1");
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_NE(negative.output.find("order-seed must be"), std::string::npos) << negative.output;
   const CommandRun seeded = Hrad("solve cornell --variant transfer --threads 2 --order-seed 1");
   EXPECT_EQ(seeded.status, 2);
   EXPECT_NE(seeded.output.find("--order-seed"), std::string::npos) << seeded.output;

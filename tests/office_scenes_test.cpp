@@ -556,14 +556,17 @@ TEST(OfficeScenes, OfficeRoomIsOneFurnishedOffice) {
   EXPECT_EQ(s.EmitterCount(), 1);
   Bounds3 bounds;
   std::set<std::string> items;
+  int chair = 0;
   for (const Surface& f : s.surfaces) {
     ASSERT_EQ(f.name.rfind("s0.office1.", 0), 0u) << f.name;
+    chair += f.name.find(".chair") != std::string::npos;
     items.insert(f.name.substr(11, f.name.find('.', 11) - 11));
     for (const Vec3& v : f.vertices) bounds.Add(v);
   }
   for (const char* item : {"desk0", "bookcase1", "bookcase2", "cabinet3", "whiteboard4", "floor",
                            "ceiling", "light0"})
     EXPECT_EQ(items.count(item), 1u) << item;
+  EXPECT_GT(chair, 10);
   ASSERT_TRUE(s.camera.has_value());
   for (const Vec3& p : {s.camera->position, s.camera->look_at}) {
     EXPECT_GT(p.x, bounds.lo.x);

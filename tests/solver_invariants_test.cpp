@@ -212,7 +212,7 @@ TEST(Stability, ThinTouchingFurnitureStaysBoundedAtOrder3) {
 }
 
 // SolveOptions::order_seed draws each shot among the surfaces with at least half the
-// largest unshot power: a reproducible other order, which still converges and keeps energy.
+// largest unshot power: a reproducible other order, which still converges to the answer.
 TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
   SolveOptions o;
   o.epsilon = 1e-4;
@@ -233,13 +233,14 @@ TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
   EXPECT_TRUE(reordered);
 }
 
-// On the mesh geometry alone forces (epsilon 1: the oracle refines nothing) the answer
-// does not depend on the shooting order, surface by surface, once converged: the premise of
-// the variants test's fixed-mesh office.
-TEST(ShootingOrder, FixedMeshAnswerIsOrderIndependent) {
+// On the mesh geometry alone forces (epsilon 1: the oracle refines nothing) another order
+// gives the same elements and, converged, every surface within 1 % (at 0.9999 light left
+// unshot in the drawers already moves some by 1.2 %): the premise of the variants test's
+// fixed-mesh office.
+TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   SolveOptions o;
   o.epsilon = 1;
-  o.convergence = 0.9999;
+  o.convergence = 0.99999;
   const auto paper = testing::Solve(testing::FurnishedOfficeRoom(), o);
   o.order_seed = 3;
   const auto other = testing::Solve(testing::FurnishedOfficeRoom(), o);

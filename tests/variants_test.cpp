@@ -114,12 +114,12 @@ SolveOptions OptionsFor(const std::string& name) {
     so.convergence = 0.99;
   }
   if (name == "office_fixed_mesh") {
-    // Epsilon 1: the oracle refines nothing, and the elements are those geometry alone
-    // forces (pairs split until their samples see each other), the same in any shooting
-    // order. Every variant then solves one discrete system, and only the convergence
-    // separates the answers: at 0.99999 the sequential answer reordered (order_seed) moves
-    // no surface by more than 0.2 %, against 0.66 % at 0.9999 and 2.3 % at 0.999 (light left
-    // unshot inside the drawers). ThreadSanitizer, with 3 % agreement, stops at 0.9999.
+    // Epsilon 1: the oracle refines nothing. Elements split only where geometry forces it
+    // (pairs whose samples cannot see each other), and every link after the light's first
+    // shot, which opens every order, is a quick link. So every variant solves the same
+    // discrete system, and the order matters only through what is left unshot; hence the
+    // high convergence (README, "Does the answer depend on the shooting order?").
+    // ThreadSanitizer, with 3 % agreement, stops at 0.9999.
     so.epsilon = 1;
     so.convergence = kThreadSanitizer ? 0.9999 : 0.99999;
   }
@@ -130,11 +130,9 @@ SolveOptions OptionsFor(const std::string& name) {
 // surface carrying at least 1 % of the room's power (area times radiosity) agrees within 2 %,
 // and the power-weighted mean deviation is under 0.5 %. Not every surface within 1 %: the
 // oracle refines each shot by its own unshot radiosity, so the mesh, and with it the answer
-// on small and slit-lit faces, depends on the shooting order. At epsilon 1e-3 and convergence
-// 0.999 the sequential solver itself, reordered (SolveOptions::order_seed), moves 127-173 of
-// the 1,164 surface channels by more than 1 % (up to 17 %; 0.62 % on the surfaces with 1 % of
-// the power), and the emitter variant on 8 threads 145-180 (README, "Does the answer depend
-// on the shooting order?"). The fixed-mesh office holds every surface to 1 %.
+// on small and slit-lit faces, depends on the shooting order, for the sequential solver
+// reordered (SolveOptions::order_seed) as much as for the variants (README, "Does the answer
+// depend on the shooting order?"). The fixed-mesh office holds every surface to 1 %.
 void ExpectOfficeAgrees(const Outcome& got, const Outcome& ref) {
   for (int ch = 0; ch < 3; ++ch) {
     double total = 0, weighted = 0;
