@@ -28,22 +28,10 @@ def load(path):
         sys.exit(f"compare_surfaces: {path}: not an hrad result with surfaces ({err})")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("reference")
-    parser.add_argument("other")
-    parser.add_argument("--tolerance", type=float, default=0.01)
-    parser.add_argument("--worst", type=int, default=10)
-    args = parser.parse_args()
-    ref, ref_result = load(args.reference)
-    other, other_result = load(args.other)
-    if ref_result["scene"]["name"] != other_result["scene"]["name"]:
-        sys.exit("compare_surfaces: the results are of different scenes: "
-                 f"{ref_result['scene']['name']} and {other_result['scene']['name']}")
-    if set(ref) != set(other):
-        sys.exit("compare_surfaces: the results have different surfaces")
-
-    rows = []  # (deviation, power share, name, channel)
+def compare(ref, other, tolerance):
+    """The deviations of `other` from `ref` (name -> surface dicts): a summary dict and the
+    rows (deviation, power share, name, channel), worst first."""
+    rows = []
     weighted = [0.0, 0.0, 0.0]
     total = [0.0, 0.0, 0.0]
     for s in ref.values():
@@ -56,6 +44,39 @@ def main():
             weighted[c] += s["area"] * abs(have - want)
             if want > 0:
                 rows.append((abs(have - want) / want, s["area"] * want / total[c], name, c))
+    rows.sort(reverse=True)
+    summary = {
+        "channels": len(rows),
+        "tolerance": tolerance,
+        "beyond_tolerance": sum(1 for r in rows if r[0] > tolerance),
+        "worst_by_power_share": {
+            label: max((r[0] for r in rows if r[1] >= floor), default=0.0)
+            for floor, label in BANDS
+        },
+        "power_weighted_mean": max(
+            (w / t for w, t in zip(weighted, total) if t > 0), default=0.0),
+        "worst": [{"surface": name, "channel": "RGB"[c], "deviation": dev, "power_share": share}
+                  for dev, share, name, c in rows[:10]],
+    }
+    return summary, rows
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("reference")
+    parser.add_argument("other")
+    parser.add_argument("--tolerance", type=float, default=0.01)
+    parser.add_argument("--worst", type=int, default=10)
+    parser.add_argument("--json", help="also write the summary here")
+    args = parser.parse_args()
+    ref, ref_result = load(args.reference)
+    other, other_result = load(args.other)
+    if ref_result["scene"]["name"] != other_result["scene"]["name"]:
+        sys.exit("compare_surfaces: the results are of different scenes: "
+                 f"{ref_result['scene']['name']} and {other_result['scene']['name']}")
+    if set(ref) != set(other):
+        sys.exit("compare_surfaces: the results have different surfaces")
+    summary, rows = compare(ref, other, args.tolerance)
 
     def describe(result):
         cfg = result.get("config", {})
@@ -65,17 +86,21 @@ def main():
 
     print(f"reference: {args.reference}: {describe(ref_result)}")
     print(f"other:     {args.other}: {describe(other_result)}")
-    over = sum(1 for r in rows if r[0] > args.tolerance)
-    print(f"{len(rows)} surface channels, {over} beyond {100 * args.tolerance:g} %")
+    print(f"{summary['channels']} surface channels, {summary['beyond_tolerance']} beyond "
+          f"{100 * args.tolerance:g} %")
     for floor, label in BANDS:
-        band = [r for r in rows if r[1] >= floor]
-        worst = max((r[0] for r in band), default=0.0)
-        print(f"  power share {label:>9}: {len(band):5d} channels, worst {100 * worst:7.3f} %")
-    mean = max((w / t for w, t in zip(weighted, total) if t > 0), default=0.0)
-    print(f"power-weighted mean deviation (worst channel): {100 * mean:.4f} %")
-    rows.sort(reverse=True)
+        band = sum(1 for r in rows if r[1] >= floor)
+        worst = summary["worst_by_power_share"][label]
+        print(f"  power share {label:>9}: {band:5d} channels, worst {100 * worst:7.3f} %")
+    print("power-weighted mean deviation (worst channel): "
+          f"{100 * summary['power_weighted_mean']:.4f} %")
     for dev, share, name, c in rows[: args.worst]:
         print(f"  {100 * dev:8.3f} %  share {100 * share:8.5f} %  {name} [{'RGB'[c]}]")
+    if args.json:
+        summary["reference"] = {"file": args.reference, "config": ref_result.get("config")}
+        summary["other"] = {"file": args.other, "config": other_result.get("config")}
+        with open(args.json, "w") as f:
+            json.dump(summary, f, indent=1)
 
 
 if __name__ == "__main__":
