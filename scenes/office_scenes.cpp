@@ -40,12 +40,10 @@ Scene OfficeBuilding(const SceneParameters& params) {
 // One furnished office of a small generated floor, cut out with its own light; its door
 // opens onto nothing.
 Scene OfficeRoom(const SceneParameters&) {
-  SceneParameters small;
-  for (const SceneParameter& p : OfficeFloorParameters()) small[p.name] = p.default_value;
-  const SceneParameters room = {{"rooms", "1"},        {"furnished", "1"}, {"clutter", "0"},
-                                {"bay", "2.6"},        {"depth", "3.2"},   {"tile", "100"},
-                                {"floor_tile", "100"}, {"panel", "100"}};
-  for (const auto& [key, value] : room) small[key] = value;
+  SceneParameters small = {{"rooms", "1"},        {"furnished", "1"}, {"clutter", "0"},
+                           {"bay", "2.6"},        {"depth", "3.2"},   {"tile", "100"},
+                           {"floor_tile", "100"}, {"panel", "100"}};
+  for (const SceneParameter& p : OfficeFloorParameters()) small.emplace(p.name, p.default_value);
   const Scene floor = MakeOfficeScene(ParseOfficeParams(small, false), false);
   const std::string prefix = "s0.office1.";
   SceneBuilder sb("office-room");

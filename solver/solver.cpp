@@ -244,23 +244,23 @@ void Solver::PushPull(int patch, Element* root) const {
     return;
   }
   double down[kChannels * kMaxBasis];
-  const bool with_pending = has_pending_[patch] != 0;
-  if (with_pending)
-    for (int i = 0; i < m; ++i) down[i] = pending[i], pending[i] = 0;
+  PushPullRec(root, TakePending(patch, m, down) ? down : nullptr, l);
+}
+
+bool Solver::TakePending(int patch, int count, double* down) const {
+  if (!has_pending_[patch]) return false;
+  float* pending = &pending_[static_cast<size_t>(patch) * kChannels * kMaxBasis];
+  for (int i = 0; i < count; ++i) down[i] = pending[i], pending[i] = 0;
   has_pending_[patch] = 0;
-  PushPullRec(root, with_pending ? down : nullptr, l);
+  return true;
 }
 
 void Solver::Flush(int patch, Element* root) const {
-  if (!has_pending_[patch]) return;
   // The root already holds the pending radiosity; pushing it down and pulling back leaves
   // the root as it is and brings its subtree up to date.
   const ElementLayout& l = layout(patch);
-  float* pending = &pending_[static_cast<size_t>(patch) * kChannels * kMaxBasis];
   double down[kChannels * kMaxBasis];
-  for (int i = 0; i < kChannels * l.count(); ++i) down[i] = pending[i], pending[i] = 0;
-  has_pending_[patch] = 0;
-  PushPullRec(root, down, l);
+  if (TakePending(patch, kChannels * l.count(), down)) PushPullRec(root, down, l);
 }
 
 void Solver::FlushAll() const {

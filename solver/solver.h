@@ -172,6 +172,9 @@ class Solver {
   }
   void GatherDirectLight(const PointLight& light, int patch, TransferContext& ctx);
   void NoteSubdivision() const { element_count_.fetch_add(kChildren, std::memory_order_relaxed); }
+  // Moves the radiosity PushPull deferred for `patch` (its first `count` coefficients) into
+  // `down` and clears it; false if there is none.
+  bool TakePending(int patch, int count, double* down) const;
 
   Scene scene_;
   SolveOptions options_;

@@ -27,14 +27,11 @@ void SortedList::CollectAtLeast(double floor, std::vector<int>* ids) const {
   ids->clear();
   const int n = static_cast<int>(heap_.size());
   if (n == 0 || !(key_[heap_[0]] >= floor)) return;
-  std::vector<int> stack = {0};
-  while (!stack.empty()) {
-    const int pos = stack.back();
-    stack.pop_back();
-    ids->push_back(heap_[pos]);
-    for (const int child : {2 * pos + 1, 2 * pos + 2})
-      if (child < n && key_[heap_[child]] >= floor) stack.push_back(child);
-  }
+  ids->push_back(0);  // heap positions first, breadth first; ids at the end
+  for (size_t k = 0; k < ids->size(); ++k)
+    for (const int child : {2 * (*ids)[k] + 1, 2 * (*ids)[k] + 2})
+      if (child < n && key_[heap_[child]] >= floor) ids->push_back(child);
+  for (int& id : *ids) id = heap_[id];
   std::sort(ids->begin(), ids->end());
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scenes/builtin.h"
 #include "solver/shooting.h"
 #include "tests/test_scenes.h"
 
@@ -201,7 +202,7 @@ TEST(Stability, ThinTouchingFurnitureStaysBoundedAtOrder3) {
   o.order = 3;
   o.epsilon = 1e-3;
   o.convergence = 0.99;
-  const auto r = testing::Solve(testing::FurnishedOfficeRoom(), o);
+  const auto r = testing::Solve(MakeBuiltinScene("office-room"), o);
   for (int c = 0; c < 3; ++c)  // the door is open: some light leaves
     EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], 1.005 * r.energy.emitted[c]);
   for (const auto& s : r.surfaces)
@@ -241,9 +242,9 @@ TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   SolveOptions o;
   o.epsilon = 1;
   o.convergence = 0.99999;
-  const auto paper = testing::Solve(testing::FurnishedOfficeRoom(), o);
+  const auto paper = testing::Solve(MakeBuiltinScene("office-room"), o);
   o.order_seed = 3;
-  const auto other = testing::Solve(testing::FurnishedOfficeRoom(), o);
+  const auto other = testing::Solve(MakeBuiltinScene("office-room"), o);
   EXPECT_EQ(other.stats.elements, paper.stats.elements);
   for (size_t i = 0; i < paper.surfaces.size(); ++i)
     for (int c = 0; c < 3; ++c) {

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "scenes/builtin.h"
 #include "scenes/scene.h"
 #include "solver/shooting.h"
 #include "solver/solver.h"
@@ -128,10 +127,5 @@ inline Solved Solve(Scene scene, const SolveOptions& options) {
 inline double RelativeError(double got, double want) {
   return std::abs(got - want) / std::abs(want);
 }
-
-// One furnished office of a generated floor, cut out with its own light: desk with drawers,
-// chair, bookcases, filing cabinet, whiteboard (hundreds of touching faces, thin strips,
-// small gaps), its door left open. The hard case for near-field transport.
-inline Scene FurnishedOfficeRoom() { return MakeBuiltinScene("office-room"); }
 
 }  // namespace hrad::testing

@@ -103,7 +103,7 @@ Outcome RunWithWatchdog(Scene scene, const SolveOptions& so, const std::string& 
 // ("office_fixed_mesh", below).
 Scene SceneNamed(const std::string& name) {
   if (name == "cornell") return MakeBuiltinScene("cornell");
-  if (name == "office" || name == "office_fixed_mesh") return testing::FurnishedOfficeRoom();
+  if (name == "office" || name == "office_fixed_mesh") return MakeBuiltinScene("office-room");
   return testing::BoxWithOccluder();
 }
 SolveOptions OptionsFor(const std::string& name) {
@@ -124,6 +124,12 @@ SolveOptions OptionsFor(const std::string& name) {
     so.convergence = kThreadSanitizer ? 0.9999 : 0.99999;
   }
   return so;
+}
+
+// The office's door is open: what is absorbed and left unshot can only fall short of emitted.
+void ExpectNoEnergyGained(const Outcome& got) {
+  for (int ch = 0; ch < 3; ++ch)
+    EXPECT_LE(got.energy.absorbed[ch] + got.energy.unshot[ch], 1.005 * got.energy.emitted[ch]);
 }
 
 // The refined furnished office is checked surface by surface where the light is: every
@@ -147,9 +153,8 @@ void ExpectOfficeAgrees(const Outcome& got, const Outcome& ref) {
       }
     }
     EXPECT_LE(weighted, 0.005 * total) << "office channel " << ch;
-    // The door is open: what is absorbed and left unshot can only fall short of emitted.
-    EXPECT_LE(got.energy.absorbed[ch] + got.energy.unshot[ch], 1.005 * got.energy.emitted[ch]);
   }
+  ExpectNoEnergyGained(got);
 }
 
 const Outcome& Reference(const std::string& scene_name) {
@@ -193,10 +198,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
         EXPECT_NEAR(got.surfaces[i].radiosity[ch], want, Agreement() * want)
             << scene_name << " " << ref.surfaces[i].name << " channel " << ch;
       }
-    if (scene_name == "office_fixed_mesh") {  // the door is open: nothing gained
-      for (int ch = 0; ch < 3; ++ch)
-        EXPECT_LE(got.energy.absorbed[ch] + got.energy.unshot[ch], 1.005 * got.energy.emitted[ch]);
-    }
+    if (scene_name == "office_fixed_mesh") ExpectNoEnergyGained(got);
     if (scene_name == "box") {  // closed: absorbed + unshot = emitted
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(got.energy.absorbed[ch] + got.energy.unshot[ch], got.energy.emitted[ch],
