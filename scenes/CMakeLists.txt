@@ -1,8 +1,10 @@
 # Scene model, validation, loaders and built-in scenes.
 add_library(hrad_scenes STATIC
+  box_assembly.cpp
   builtin.cpp
   cornell.cpp
   exact_scenes.cpp
+  hard_scenes.cpp
   json_locator.cpp
   load.cpp
   mgf_loader.cpp
@@ -17,6 +19,7 @@ add_library(hrad_scenes STATIC
   office_storey.cpp
   office_tiling.cpp
   polygon.cpp
+  reference_form_factor.cpp
   scene.cpp
   scene_json.cpp
   scene_text.cpp

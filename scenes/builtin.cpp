@@ -42,6 +42,7 @@ const std::vector<BuiltinScene>& BuiltinScenes() {
   static const std::vector<BuiltinScene> scenes = [] {
     std::vector<BuiltinScene> all = {CornellBoxScene()};
     for (BuiltinScene& s : ExactAnswerScenes()) all.push_back(std::move(s));
+    for (BuiltinScene& s : HardCaseScenes()) all.push_back(std::move(s));
     for (BuiltinScene& s : OfficeScenes()) all.push_back(std::move(s));
     return all;
   }();
@@ -59,24 +60,34 @@ bool IsBuiltinSceneSpec(const std::string& spec) {
   return FindBuiltinScene(NameOf(spec)) != nullptr;
 }
 
-Scene MakeBuiltinScene(const std::string& spec) {
-  const SourceLoc loc{spec};
+namespace {
+
+const BuiltinScene& SceneOfSpec(const std::string& spec) {
   const std::string name = NameOf(spec);
   const BuiltinScene* scene = FindBuiltinScene(name);
   if (scene == nullptr) {
-    throw SceneError(loc, "unknown built-in scene '" + name + "' (built-ins: " +
-                              Join(BuiltinScenes(), [](const BuiltinScene& s) { return s.name; }) +
-                              ")");
+    throw SceneError(SourceLoc{spec},
+                     "unknown built-in scene '" + name + "' (built-ins: " +
+                         Join(BuiltinScenes(), [](const BuiltinScene& s) { return s.name; }) + ")");
   }
+  return *scene;
+}
+
+}  // namespace
+
+SceneParameters BuiltinSceneParameters(const std::string& spec) {
+  const SourceLoc loc{spec};
+  const BuiltinScene& scene = SceneOfSpec(spec);
+  const std::string name = scene.name;
   SceneParameters params;
-  for (const SceneParameter& p : scene->parameters) params[p.name] = p.default_value;
+  for (const SceneParameter& p : scene.parameters) params[p.name] = p.default_value;
   const size_t colon = spec.find(':');
   if (colon != std::string::npos) {
     const std::string accepted =
-        scene->parameters.empty()
+        scene.parameters.empty()
             ? "it takes none"
             : "parameters: " +
-                  Join(scene->parameters, [](const SceneParameter& p) { return p.name; });
+                  Join(scene.parameters, [](const SceneParameter& p) { return p.name; });
     std::set<std::string> given;
     std::string_view rest = std::string_view(spec).substr(colon + 1);
     for (;;) {
@@ -98,12 +109,30 @@ Scene MakeBuiltinScene(const std::string& spec) {
       rest.remove_prefix(comma + 1);
     }
   }
+  return params;
+}
+
+Scene MakeBuiltinScene(const std::string& spec) {
+  const SourceLoc loc{spec};
+  const BuiltinScene& scene = SceneOfSpec(spec);
+  const SceneParameters params = BuiltinSceneParameters(spec);
   try {
-    Scene s = scene->make(params);
+    Scene s = scene.make(params);
     s.name = Trim(spec);
     return s;
   } catch (const SceneError& e) {
     throw SceneError(loc, e.message());  // the spec is where the problem came from
+  }
+}
+
+std::vector<ExactRadiosity> BuiltinExactAnswers(const std::string& spec) {
+  const BuiltinScene& scene = SceneOfSpec(spec);
+  if (!scene.exact) return {};
+  const SceneParameters params = BuiltinSceneParameters(spec);
+  try {
+    return scene.exact(params);
+  } catch (const SceneError& e) {
+    throw SceneError(SourceLoc{spec}, e.message());
   }
 }
 
@@ -118,6 +147,15 @@ double NumberParameter(const SceneParameters& params, const std::string& name) {
     throw SceneError({}, "parameter '" + name + "' must be a number, got '" + it->second + "'");
   }
   return value;
+}
+
+int IntParameter(const SceneParameters& params, const std::string& name, int lo, int hi) {
+  const double value = NumberParameter(params, name);
+  if (value != std::floor(value) || value < lo || value > hi) {
+    throw SceneError({}, "parameter '" + name + "' must be an integer in [" + std::to_string(lo) +
+                             ", " + std::to_string(hi) + "], got " + FormatNumber(value));
+  }
+  return static_cast<int>(value);
 }
 
 double PositiveParameter(const SceneParameters& params, const std::string& name) {

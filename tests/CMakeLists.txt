@@ -28,6 +28,7 @@ hrad_add_test(kernel_test hrad_solver)
 hrad_add_test(near_cells_test hrad_solver)
 hrad_add_test(sorted_list_test hrad_solver)
 hrad_add_test(exact_answers_test hrad_solver)
+hrad_add_test(reference_form_factor_test hrad_scenes)
 hrad_add_test(solver_invariants_test hrad_solver)
 
 # variants/: linked as objects so every registrar is kept. One CTest test per variant (not

@@ -96,7 +96,7 @@ TEST(BuiltinScenes, BadSpecsAreRejected) {
               HasSubstr("unknown built-in scene 'cornel' (built-ins: cornell,"));
   EXPECT_EQ(MessageOf("furnace:colour=1"),
             "unknown parameter 'colour' for built-in scene 'furnace' (parameters: reflectance, "
-            "emission)");
+            "emission, length)");
   EXPECT_THAT(MessageOf("cornell:size=2"), HasSubstr("(it takes none)"));
   EXPECT_EQ(MessageOf("parallel-plates:distance=abc"),
             "parameter 'distance' must be a number, got 'abc'");

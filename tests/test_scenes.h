@@ -7,31 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "scenes/reference_form_factor.h"
 #include "scenes/scene.h"
 #include "solver/shooting.h"
 #include "solver/solver.h"
 
 namespace hrad::testing {
 
-// Howell C-11: directly opposed parallel a x b rectangles at distance c.
-inline double FfParallel(double a, double b, double c) {
-  const double X = a / c, Y = b / c;
-  double t = std::log(std::sqrt((1 + X * X) * (1 + Y * Y) / (1 + X * X + Y * Y)));
-  t += X * std::sqrt(1 + Y * Y) * std::atan(X / std::sqrt(1 + Y * Y));
-  t += Y * std::sqrt(1 + X * X) * std::atan(Y / std::sqrt(1 + X * X));
-  return 2 / (std::numbers::pi * X * Y) * (t - X * std::atan(X) - Y * std::atan(Y));
-}
-
-// Howell C-14: from a w-wide plate to an adjoining h-high plate at 90 degrees, common edge l.
-inline double FfPerpendicular(double l, double w, double h) {
-  const double H = h / l, W = w / l;
-  const double s = std::sqrt(H * H + W * W);
-  const double a = W * std::atan(1 / W) + H * std::atan(1 / H) - s * std::atan(1 / s);
-  const double A = (1 + W * W) * (1 + H * H) / (1 + W * W + H * H);
-  const double B = std::pow(W * W * (1 + W * W + H * H) / ((1 + W * W) * (W * W + H * H)), W * W);
-  const double C = std::pow(H * H * (1 + H * H + W * W) / ((1 + H * H) * (H * H + W * W)), H * H);
-  return (a + 0.25 * std::log(A * B * C)) / (std::numbers::pi * W);
-}
+using hrad::FfParallel;
+using hrad::FfPerpendicular;
 
 // Axis-aligned rectangle in the plane z, [x0,x1] x [y0,y1], facing +z (up) or -z.
 inline std::vector<Vec3> RectZ(double x0, double x1, double y0, double y1, double z, bool up) {
@@ -126,6 +110,26 @@ inline Solved Solve(Scene scene, const SolveOptions& options) {
 
 inline double RelativeError(double got, double want) {
   return std::abs(got - want) / std::abs(want);
+}
+
+// The office on its fixed mesh (epsilon 1), solved in two shooting orders: every channel of
+// a surface with at least 1e-4 of the scene's power within `tolerance`, every other one
+// within 5 tolerances. The mesh cannot move, but what an internal emitter element shoots
+// still depends on how its unshot light is spread when it shoots (the order): faces with
+// 3e-6 of the power move by up to 3 %. A lost or doubled transfer moves far more.
+template <typename Report>
+void ExpectFixedMeshAgrees(const std::vector<SurfaceResult>& got,
+                           const std::vector<SurfaceResult>& want, double tolerance,
+                           Report&& report) {
+  for (int ch = 0; ch < 3; ++ch) {
+    double total = 0;
+    for (const SurfaceResult& r : want) total += r.area * r.radiosity[ch];
+    for (size_t i = 0; i < want.size(); ++i) {
+      const double w = want[i].radiosity[ch];
+      const double t = want[i].area * w >= 1e-4 * total ? tolerance : 5 * tolerance;
+      report(std::abs(got[i].radiosity[ch] - w) <= t * w, want[i].name, ch, got[i].radiosity[ch], w);
+    }
+  }
 }
 
 }  // namespace hrad::testing
