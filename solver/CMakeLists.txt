@@ -2,6 +2,7 @@ add_library(hrad_solver STATIC
   allocator.cpp
   basis.cpp
   check.cpp
+  direct_light.cpp
   culling.cpp
   effects.cpp
   element.cpp
@@ -16,6 +17,9 @@ add_library(hrad_solver STATIC
   sorted_list.cpp
   sync.cpp
   transfer.cpp
+  transfer_gather.cpp
+  transfer_oracle.cpp
+  transfer_visibility.cpp
   visibility.cpp
 )
 target_link_libraries(hrad_solver PUBLIC hrad_scenes embree Threads::Threads)

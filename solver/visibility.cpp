@@ -39,14 +39,20 @@ RTCRayHit MakeRayHit(const Vec3& origin, const Vec3& direction) {
   return rh;
 }
 
-// Fraction of a segment's length skipped at each end: the endpoints lie on the two patches,
-// which the filter ignores anyway; this only keeps Embree's float arithmetic off them.
-constexpr float kEndTrim = 1e-5f;
+// A hit on a patch whose plane passes this close to a segment's end (relative to the
+// scene's size) is the end's own surface or one coplanar with it: it cannot occlude a segment
+// that leaves that plane there. Anything farther counts, however close (a rug a micrometre
+// above the floor it lies on): no share of the segment is trimmed off its ends.
+constexpr double kCoplanarTolerance = 1e-7;
 
 struct IgnoreContext {
   RTCIntersectContext context;  // must be first: Embree passes this pointer back
   unsigned ignore_a;
   unsigned ignore_b;
+  const Segment* segments;        // of this batch, indexed by the ray's id
+  bool segment_ends;              // segments end at y; else y is a direction (origin only)
+  const Visibility::Plane* planes;
+  double tolerance;
 };
 
 void IgnoreFilter(const RTCFilterFunctionNArguments* args) {
@@ -54,7 +60,15 @@ void IgnoreFilter(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    if (prim == ctx->ignore_a || prim == ctx->ignore_b) args->valid[i] = 0;
+    if (prim == ctx->ignore_a || prim == ctx->ignore_b) {
+      args->valid[i] = 0;
+      continue;
+    }
+    const Segment& seg = ctx->segments[RTCRayN_id(args->ray, args->N, i)];
+    const Visibility::Plane& pl = ctx->planes[prim];
+    if (std::fabs(Dot(pl.normal, seg.x) - pl.offset) < ctx->tolerance ||
+        (ctx->segment_ends && std::fabs(Dot(pl.normal, seg.y) - pl.offset) < ctx->tolerance))
+      args->valid[i] = 0;
   }
 }
 
@@ -92,7 +106,9 @@ Visibility::Visibility(const Scene& scene) {
       quads[4 * i + k] = static_cast<unsigned>(4 * i + k);
     }
     normals_.push_back(p.Normal());
+    planes_.push_back({p.Normal(), Dot(p.Normal(), p.origin)});
   }
+  tolerance_ = kCoplanarTolerance * scene.Bounds().Diagonal();
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);
@@ -111,13 +127,18 @@ void Visibility::Occluded(std::span<const Segment> segments, int ignore_a, int i
   ctx.context.filter = IgnoreFilter;
   ctx.ignore_a = static_cast<unsigned>(ignore_a);
   ctx.ignore_b = static_cast<unsigned>(ignore_b);
+  ctx.segment_ends = true;
+  ctx.planes = planes_.data();
+  ctx.tolerance = tolerance_;
   constexpr size_t kBatch = 64;
   RTCRay rays[kBatch];
   for (size_t base = 0; base < segments.size(); base += kBatch) {
     const size_t m = std::min(kBatch, segments.size() - base);
+    ctx.segments = segments.data() + base;
     for (size_t i = 0; i < m; ++i) {
       const Segment& s = segments[base + i];
-      rays[i] = MakeRay(s.x, s.y - s.x, kEndTrim, 1.0f - kEndTrim);
+      rays[i] = MakeRay(s.x, s.y - s.x, 0.0f, 1.0f);
+      rays[i].id = static_cast<unsigned>(i);
     }
     rtcOccluded1M(scene_, &ctx.context, rays, static_cast<unsigned>(m), sizeof(RTCRay));
     for (size_t i = 0; i < m; ++i) blocked[base + i] = rays[i].tfar < 0 ? 1 : 0;
@@ -137,13 +158,18 @@ void Visibility::FirstPatches(std::span<const Segment> rays, int ignore, int* pa
   rtcInitIntersectContext(&ctx.context);
   ctx.context.filter = IgnoreFilter;
   ctx.ignore_a = ctx.ignore_b = static_cast<unsigned>(ignore);
+  ctx.segment_ends = false;
+  ctx.planes = planes_.data();
+  ctx.tolerance = tolerance_;
   constexpr size_t kBatch = 64;
   RTCRayHit rh[kBatch];
   for (size_t base = 0; base < rays.size(); base += kBatch) {
     const size_t m = std::min(kBatch, rays.size() - base);
+    ctx.segments = rays.data() + base;
     for (size_t i = 0; i < m; ++i) {
       const Segment& s = rays[base + i];  // x: origin, y: direction
       rh[i] = MakeRayHit(s.x, s.y);
+      rh[i].ray.id = static_cast<unsigned>(i);
     }
     rtcIntersect1M(scene_, &ctx.context, rh, static_cast<unsigned>(m), sizeof(RTCRayHit));
     for (size_t i = 0; i < m; ++i) {

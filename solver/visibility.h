@@ -14,7 +14,8 @@ typedef struct RTCSceneTy* RTCScene;
 namespace hrad {
 
 // One segment to test: from x to y; hits on the patches `ignore_a` and `ignore_b` (the two
-// patches the segment joins) are not occluders, so no offset tuning is needed.
+// patches the segment joins), or on any patch whose plane passes through either end, are not
+// occluders, so no offset tuning is needed.
 struct Segment {
   Vec3 x, y;
 };
@@ -28,6 +29,11 @@ struct RayHit {
 
 class Visibility {
  public:
+  struct Plane {
+    Vec3 normal;
+    double offset = 0;  // normal . p for the plane's points p
+  };
+
   explicit Visibility(const Scene& scene);
   ~Visibility();
   Visibility(const Visibility&) = delete;
@@ -49,6 +55,8 @@ class Visibility {
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<Vec3> normals_;
+  std::vector<Plane> planes_;  // per patch
+  double tolerance_ = 0;       // kCoplanarTolerance times the scene's diagonal
 };
 
 }  // namespace hrad

@@ -29,6 +29,9 @@ hrad_add_test(near_cells_test hrad_solver)
 hrad_add_test(sorted_list_test hrad_solver)
 hrad_add_test(exact_answers_test hrad_solver)
 hrad_add_test(reference_form_factor_test hrad_scenes)
+hrad_add_test(occluded_answers_test hrad_solver)
+hrad_add_test(energy_balance_test hrad_solver)
+hrad_add_test(hard_cases_test hrad_solver)
 hrad_add_test(solver_invariants_test hrad_solver)
 
 # variants/: linked as objects so every registrar is kept. One CTest test per variant (not

@@ -448,7 +448,9 @@ TEST_P(SmallOffice, SolvingLosesNoEnergy) {
   if (!GetParam().solve) GTEST_SKIP() << "too large to solve here";
   SolveOptions options;
   options.convergence = 0.99;
-  options.epsilon = 1e-2;
+  // Not coarser: at epsilon 1e-2 every link may misplace 1 % of the scene's power, and a
+  // 1 % balance is then luck (-1.3 % here with the stairs' slivers).
+  options.epsilon = 1e-3;
   options.order = 1;
   options.force_all_effects = true;
   Solver solver(scene_, options);

@@ -246,11 +246,11 @@ TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   o.order_seed = 3;
   const auto other = testing::Solve(MakeBuiltinScene("office-room"), o);
   EXPECT_EQ(other.stats.elements, paper.stats.elements);
-  for (size_t i = 0; i < paper.surfaces.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double want = paper.surfaces[i].radiosity[c];
-      EXPECT_NEAR(other.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
-    }
+  testing::ExpectFixedMeshAgrees(other.surfaces, paper.surfaces, 0.01,
+                                 [](bool ok, const std::string& name, int c, double got, double want) {
+                                   EXPECT_TRUE(ok) << name << " channel " << c << ": " << got
+                                                   << " against " << want;
+                                 });
 }
 
 }  // namespace

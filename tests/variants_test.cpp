@@ -188,9 +188,18 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
       ExpectOfficeAgrees(got, ref);
       continue;
     }
-    // Black channels aside (the Cornell box's coloured walls); the office has none.
-    const double black =
-        scene_name == "office_fixed_mesh" ? 0.0 : 1e-3 * ref.surfaces[0].radiosity[0];
+    if (scene_name == "office_fixed_mesh") {
+      testing::ExpectFixedMeshAgrees(
+          got.surfaces, ref.surfaces, Agreement(),
+          [](bool ok, const std::string& name, int ch, double have, double want) {
+            EXPECT_TRUE(ok) << "office_fixed_mesh " << name << " channel " << ch << ": " << have
+                            << " against " << want;
+          });
+      ExpectNoEnergyGained(got);
+      continue;
+    }
+    // Black channels aside (the Cornell box's coloured walls).
+    const double black = 1e-3 * ref.surfaces[0].radiosity[0];
     for (size_t i = 0; i < ref.surfaces.size(); ++i)
       for (int ch = 0; ch < 3; ++ch) {
         const double want = ref.surfaces[i].radiosity[ch];
@@ -198,7 +207,6 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
         EXPECT_NEAR(got.surfaces[i].radiosity[ch], want, Agreement() * want)
             << scene_name << " " << ref.surfaces[i].name << " channel " << ch;
       }
-    if (scene_name == "office_fixed_mesh") ExpectNoEnergyGained(got);
     if (scene_name == "box") {  // closed: absorbed + unshot = emitted
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(got.energy.absorbed[ch] + got.energy.unshot[ch], got.energy.emitted[ch],

@@ -1,0 +1,185 @@
+// Private to the transfer's translation units: the samples of one element pair and the
+// kernel that refines, classifies visibility for and gathers one (emitter, receiver) transfer
+// or one point light's projection. Split by concept over transfer.cpp (refinement),
+// transfer_oracle.cpp, transfer_visibility.cpp, transfer_gather.cpp and direct_light.cpp.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "solver/hash.h"
+#include "solver/quadrature.h"
+#include "solver/solver.h"
+
+namespace hrad {
+
+inline constexpr int kMaxPoints = 16;
+
+// An element rule with the basis evaluated at its nodes, built once per shape and order.
+struct RuleTable {
+  int n = 0;
+  std::array<QuadPoint, kMaxPoints> points{};
+  std::array<std::array<double, kMaxBasis>, kMaxPoints> psi{};
+};
+const RuleTable& TableFor(Shape shape, int order);
+
+// The element's corners, counter-clockwise; returns 3 or 4.
+int ElementCorners(Shape shape, const ElementFrame& f, Vec3* c);
+
+// A hash of an element's place in its patch, for deterministic jitter.
+inline uint64_t HashElement(uint64_t h, const Element& e) {
+  uint64_t s, t;
+  std::memcpy(&s, &e.s0, sizeof s);
+  std::memcpy(&t, &e.t0, sizeof t);
+  return SplitMix64(h ^ SplitMix64(s ^ SplitMix64(t ^ (uint64_t{e.level} << 1 | (e.sign < 0)))));
+}
+inline double UnitFromBits(uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
+
+// A point uniformly distributed in stratum k (0..3) of the element's reference domain: the
+// quadrant of a parallelogram, or the sub-triangle (the children) of a triangle; u, v in [0, 1).
+void StratumPoint(Shape shape, int k, double u, double v, double* s, double* t);
+
+// What the rays say about a pair the unoccluded oracle accepted.
+enum class Sight : uint8_t {
+  kClear,       // nothing to occlude (visibility off in this scene)
+  kUnverified,  // every ray of the first look clear: probably visible, a shadow may hide between
+  kHidden,      // every ray of the first look blocked: probably hidden, light may slip between
+  kPartial,     // some rays blocked, some clear: a shadow boundary crosses the pair
+};
+
+// The samples of one (receiver element, emitter element) pair under examination.
+struct PairSamples {
+  Element* r;
+  Element* e;
+  ElementFrame fr, fe;
+  const PatchGeometry* ge;
+  const ElementLayout* le;
+  const RuleTable* te;
+  int P, Q;
+  const float* ue;  // emitter unshot coefficients
+  double delta;     // largest reflected share of the emitter's mean unshot radiosity, W/m^2
+  bool emitter_varies = false;  // the emitter's unshot radiosity is not constant over it
+  Vec3 xs[kMaxPoints], ys[kMaxPoints];
+  double g[kMaxPoints * kMaxPoints];  // unoccluded kernel G(x_p, y_q)
+  double gmax = 0;
+  // Near field: the inner integral is analytic over one element, the outer one runs over
+  // the nodes of the other (`outer_on_receiver`). For each side, `form[side]` holds the
+  // point-to-element form factor from its nodes to the other element, and `form_test` the
+  // same at test points between the nodes and the corners: a symmetric configuration gives
+  // equal values at symmetric nodes, which no residual at the nodes alone would see.
+  static constexpr int kTests = 5;
+  bool near = false;
+  bool outer_on_receiver = true;
+  bool side_sampled[2] = {false, false};
+  double form[2][kMaxPoints];
+  double form_test[2][kTests];
+  double test_psi[2][kTests][kMaxBasis];
+  bool tests_sampled[2] = {false, false};
+  double fmax = 0;  // largest form factor at any sample, either side
+  double side_fmax[2] = {0, 0};
+  // Visibility, once classified.
+  Sight sight = Sight::kClear;
+  int first_look = 0;  // rays the first look cast (pairs of strata that face each other)
+  uint8_t blocked[kMaxPoints * kMaxPoints] = {};  // node pairs, cast for kPartial only
+  double visible_fraction = 1;
+
+  PairSamples(const PatchGeometry& gr, Element* r_, const PatchGeometry& ge_, Element* e_)
+      : r(r_), e(e_), fr(gr, *r_), fe(ge_, *e_), ge(&ge_) {}
+};
+
+// One (emitter, receiver) transfer or one point light's projection onto one receiver.
+class TransferKernel {
+ public:
+  TransferKernel(const Solver& s, int receiver, TransferContext& ctx);
+
+  // Surface-to-surface: returns true if r's subtree gathered anything.
+  bool Refine(int emitter, Element* r, Element* e);
+  // Plan mode (element-level parallelism): Refine decides but does not recurse or gather;
+  // receiver splits go to `expand`, every other pair with work to do to `tasks`.
+  void SetPlan(std::vector<Solver::ElementPair>* expand, std::vector<Solver::ElementPair>* tasks) {
+    plan_expand_ = expand;
+    plan_tasks_ = tasks;
+  }
+  // Point light to surface.
+  bool RefineDirect(const PointLight& light, Element* r);
+
+ private:
+  // What the bases cannot represent of the transport's variation, split by side so that
+  // refinement subdivides the side that needs it.
+  struct Variation {
+    double receiver = 0, emitter = 0;
+    double Total() const { return receiver + emitter; }
+  };
+  enum class Side { kChoose, kReceiver, kEmitter };
+
+  // Near cells across an element's shorter side: finer for higher orders.
+  int NearCellsPerSide() const { return s_.options_.order + 1; }
+  bool CanSplit(const Element& e, double area) const {
+    return area * 0.25 >= s_.min_area_ && e.level + 1 < kMaxLevel && !s_.element_budget_reached();
+  }
+  void EnsureChildren(Element* e, const PatchGeometry& g, const ElementLayout& l) const;
+  // The emitter side: a lazy copy takes its source's children where the source has them
+  // (copy on demand), else creates them by push; only the original's children are mesh.
+  void EnsureEmitterChildren(Element* e, const PatchGeometry& g, const ElementLayout& l) const;
+  // The emitter element has finer detail below it: its own children, or (lazy copy) its
+  // source's, which its unshot energy still records.
+  bool EmitterExpandable(const PairSamples& ps) const {
+    return !ps.e->IsLeaf() || (ctx_.emitter_source != nullptr && EmitterDetailNorm(ps) > 0);
+  }
+  // L2 norm of what the emitter element's polynomial misses of its subtree's unshot
+  // radiosity (Parseval, from unshot_energy); 0 below float rounding of the stored energy.
+  double EmitterDetailNorm(const PairSamples& ps) const;
+  // Upper bound (W) on the power the emitter element misplaces by shooting its own
+  // polynomial instead of its subtree: the detail is orthogonal to the element's
+  // polynomials, so by Cauchy-Schwarz it is at most the detail's norm times the norm of
+  // what those polynomials miss of the receiver's form factor seen from the emitter.
+  // With visibility, of the form factor times the nodes' visibility (a partial pair).
+  double EmitterDetail(PairSamples& ps, bool with_visibility = false);
+  // Form factors at one side's nodes; with `tests`, at its test points too.
+  void SampleNearSide(PairSamples& ps, int side, bool tests) const;
+  // First look at visibility (16 stratified, jittered rays), and for a partial pair the node
+  // pairs the oracle weighs.
+  void ClassifyVisibility(int emitter, PairSamples& ps);
+  // Coarse visibility of node k of a side (0 receiver, 1 emitter): the G-weighted share of
+  // its sample pairs left clear.
+  double NodeVisibility(const PairSamples& ps, int side, int k) const;
+  Variation OracleVariation(PairSamples& ps, bool with_visibility) const;
+  // Residual of f (sampled at a rule's nodes) after projection onto that rule's basis,
+  // largest at any node: what a k-th order basis cannot absorb.
+  static double Residual(const RuleTable& t, int count, const double* f, int stride);
+  bool Split(int emitter, PairSamples& ps, bool can_r, bool can_e, const Variation& v,
+             double err_emitter, Side side = Side::kChoose);
+  // Gathers with the given per-node visibility, or (null) its own estimate.
+  // `quick`: the link's whole transport is a small share of the threshold; near-field
+  // detail of the polynomials is not worth resolving (the mean over each element is used).
+  void Gather(int emitter, PairSamples& ps, const double* given_vis = nullptr, bool quick = false);
+  // The power moment of a near link (proj[c][0]) by adaptive quadrature of the outer
+  // integral, replacing the node rule's; where visibility is uniform over the pair.
+  void RefineNearPower(const PairSamples& ps, const double* vis, const double (*dbq)[kChannels],
+                       double (*proj)[kMaxBasis]) const;
+  // Visibility at the nodes of one side (0 receiver, 1 emitter) of a partial pair, from
+  // jittered rays to the other element.
+  void DenseVisibility(int emitter, const PairSamples& ps, int side, double* vis) const;
+  // The emitter's unshot radiosity at element point (s, t), summed over channels (>= 0),
+  // where its subtree (or a lazy copy's source) knows it: what a ray sampled there carries.
+  double EmitterWeight(const PairSamples& ps, double s, double t) const;
+  // The kernel-weighted clear share of `rays` (at most 16) jittered segments between the two
+  // elements; `salt` makes independent sets.
+  double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt) const;
+
+  const Solver& s_;
+  TransferContext& ctx_;
+  int receiver_;
+  const PatchGeometry& gr_;
+  const ElementLayout& lr_;
+  const RuleTable& tr_;
+  const Rgb rho_;
+  const bool kernel_oracle_;
+  const double threshold_;
+  std::vector<Solver::ElementPair>* plan_expand_ = nullptr;
+  std::vector<Solver::ElementPair>* plan_tasks_ = nullptr;
+};
+
+}  // namespace hrad

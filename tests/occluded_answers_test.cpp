@@ -1,0 +1,64 @@
+// Shadowed exact answers: the receiver of occluded-plates against the reference cubature at
+// every order, at the default epsilon and as epsilon falls, and the same answer at any scale.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <tuple>
+
+#include "scenes/builtin.h"
+#include "tests/test_scenes.h"
+
+namespace hrad {
+namespace {
+
+double SolvedReceiver(const std::string& spec, int order, double epsilon) {
+  SolveOptions o;
+  o.order = order;
+  o.epsilon = epsilon;
+  o.convergence = 0.9999;
+  return testing::Solve(MakeBuiltinScene(spec), o).Get("receiver").radiosity[0];
+}
+
+class OccludedPlates : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+// Before partly blocked links were gathered with rays that did not decide them, the
+// centred square came out +3.7 % at order 2 and +10 % at epsilon 1e-6 (a shadow missed by
+// the first look was kept, and the finer the mesh the more links kept one); a fixed order of
+// strata then sampled a lattice and left the offset square 0.14 % low at any epsilon.
+TEST_P(OccludedPlates, WithinAPercentAtTheDefaultAndATenthAsEpsilonFalls) {
+  const auto [occluder, order] = GetParam();
+  const std::string spec = std::string("occluded-plates:occluder=") + occluder;
+  const ExactRadiosity want = BuiltinExactAnswers(spec)[0];
+  ASSERT_EQ(want.surface, "receiver");
+  ASSERT_LT(want.error, 1e-4 * want.radiosity);
+  const double coarse = SolvedReceiver(spec, order, 1e-3);
+  const double fine = SolvedReceiver(spec, order, 1e-6);
+  EXPECT_LT(testing::RelativeError(coarse, want.radiosity), 0.01)
+      << "epsilon 1e-3: got " << coarse << " want " << want.radiosity;
+  EXPECT_LT(testing::RelativeError(fine, want.radiosity), 0.001 + want.error / want.radiosity)
+      << "epsilon 1e-6: got " << fine << " want " << want.radiosity;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryOrder, OccludedPlates,
+    ::testing::Combine(::testing::Values("centred", "offset", "strip", "pair", "tilted", "touching"),
+                       ::testing::Values(1, 2, 3)),
+    [](const auto& p) {
+      return std::string(std::get<0>(p.param)) + "_order" + std::to_string(std::get<1>(p.param));
+    });
+
+// Tolerances relative to the scene's size: the same answer at 1e-3 and 1e4 m.
+TEST(OccludedPlates, ScaleDoesNotChangeTheAnswer) {
+  for (int order = 1; order <= 3; ++order) {
+    const double one = SolvedReceiver("occluded-plates:occluder=offset", order, 1e-3);
+    for (const char* scale : {"1e-3", "1e4"}) {
+      const double other = SolvedReceiver(
+          std::string("occluded-plates:occluder=offset,scale=") + scale, order, 1e-3);
+      EXPECT_LT(testing::RelativeError(other, one), 0.001)
+          << "order " << order << ", scale " << scale << ": " << other << " against " << one;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hrad
