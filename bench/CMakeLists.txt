@@ -1,5 +1,7 @@
 # The `hrad` executable and its probes; the Google Benchmark suites.
 add_library(hrad_bench STATIC
+  accuracy_command.cpp
+  accuracy_error.cpp
   harness_probe.cpp
   mesh_export.cpp
   output_file.cpp

@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench/accuracy_command.h"
 #include "bench/harness_probe.h"
 #include "bench/mesh_export.h"
 #include "bench/output_file.h"
@@ -194,7 +195,8 @@ int RunSolve(SolveArgs a) {
 
 int RunScenes() {
   for (const BuiltinScene& s : BuiltinScenes()) {
-    std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());
+    std::printf("%-22s %s%s%s\n", s.name.c_str(), s.hard_case ? "[hard case] " : "",
+                static_cast<bool>(s.exact) ? "[exact answers] " : "", s.description.c_str());
     for (const SceneParameter& p : s.parameters)
       std::printf("    %-18s %s (default %s)\n", p.name.c_str(), p.description.c_str(),
                   p.default_value.c_str());
@@ -267,6 +269,37 @@ int Main(int argc, char** argv) {
 
   app.add_subcommand("scenes", "List the built-in scenes and their parameters");
 
+  AccuracyArgs accuracy;
+  CLI::App* cmd_accuracy = app.add_subcommand(
+      "accuracy", "Error against the exact answer or a converged reference, versus time, over "
+                  "orders and epsilons");
+  cmd_accuracy->add_option("scene", accuracy.scene, "Scene file or built-in name[:params]")
+      ->required();
+  cmd_accuracy->add_option("--orders", accuracy.orders, "Orders, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd_accuracy->add_option("--epsilons", accuracy.epsilons, "Epsilons, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd_accuracy->add_option("--out", accuracy.out, "Directory for accuracy.json")->required();
+  cmd_accuracy->add_option("--convergence", accuracy.convergence, "Convergence of every solve")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--min-area", accuracy.min_area,
+                           "Smallest element, relative to the total area")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--repetitions", accuracy.repetitions,
+                           "Timed solves per point (interleaved; the median is reported)")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--reference-order", accuracy.reference_order,
+                           "Order of the converged reference (scenes without exact answers)")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--reference-epsilon", accuracy.reference_epsilon,
+                           "Epsilon of the reference (default: a quarter of the smallest)");
+  cmd_accuracy->add_option("--samples-per-side", accuracy.samples_per_side,
+                           "Sample points per patch side for the pointwise error")
+      ->capture_default_str();
+  cmd_accuracy->add_flag("-q,--quiet", accuracy.quiet, "No progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -282,6 +315,7 @@ int Main(int argc, char** argv) {
   try {
     solve.options.cull = !no_cull;
     if (cmd_solve->parsed()) return RunSolve(solve);
+    if (cmd_accuracy->parsed()) return RunAccuracy(accuracy);
     return RunScenes();
   } catch (const SceneError& e) {
     std::fprintf(stderr, "hrad: error: %s\n", e.what());

@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""Figures of what accuracy costs in time, from `hrad accuracy ... --out DIR`.
+
+    /usr/bin/python3 analysis/accuracy.py DIR [--out FIGDIR]
+
+Reads DIR/accuracy.json and writes, PNG and SVG (default into DIR/figures), for the L1
+error of the surfaces' averages and, against a converged reference, also pointwise
+(files with the suffix _pointwise):
+  accuracy_time      error against wall time, one curve per order (epsilon along each), and
+                     the Pareto front over all of them;
+  accuracy_elements  error against the element count, one curve per order.
+The error is the area-weighted L1 radiosity error relative to the reference's L1 norm: of
+the surfaces' averages, or over fixed sample points of every patch (errors that cancel in a
+surface's average still count there). A dotted line marks what the reference resolves (its stated error, or its
+distance to its own check solve). Every point is measured; the title says on which machine
+and against which reference. Prints, per order, the cheapest point reaching 1 % and 0.1 %.
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+COLOURS = {1: "tab:blue", 2: "tab:orange", 3: "tab:green"}
+
+
+def load(directory):
+    path = os.path.join(directory, "accuracy.json")
+    try:
+        with open(path) as f:
+            data = json.load(f)
+        points = [p for p in data["points"] if p.get("error") is not None]
+        return data, points
+    except (OSError, ValueError, KeyError) as err:
+        sys.exit(f"accuracy.py: {path}: not an accuracy summary ({err})")
+
+
+def metrics(points):
+    """l1 always; pointwise_l1 too where every point has it (converged reference)."""
+    if all("pointwise_l1" in p["error"] for p in points):
+        return ["l1", "pointwise_l1"]
+    return ["l1"]
+
+
+def resolution(data, key):
+    ref = data["reference"]
+    if ref["kind"] == "exact":
+        return None
+    return ref.get("check", {}).get("error", {}).get(key)
+
+
+def cheapest(points, key, target):
+    """Per order, the fastest point whose error is at most target."""
+    best = {}
+    for p in points:
+        if p["error"][key] <= target:
+            o = p["order"]
+            if o not in best or p["wall_seconds"] < best[o]["wall_seconds"]:
+                best[o] = p
+    return best
+
+
+def pareto(points, key):
+    """The points no other point beats in both time and error, by time."""
+    front, best = [], float("inf")
+    for p in sorted(points, key=lambda p: (p["wall_seconds"], p["error"][key])):
+        if p["error"][key] < best:
+            front.append(p)
+            best = p["error"][key]
+    return front
+
+
+def title(data, what):
+    ref = data["reference"]
+    against = "exact answer" if ref["kind"] == "exact" else (
+        f"converged reference (order {ref['settings']['order']}, "
+        f"epsilon {ref['settings']['epsilon']:g})")
+    return (f"{data['scene']}: {what}\nmeasured on {data['machine'].get('name', '?')}, "
+            f"error against the {against}")
+
+
+def draw(data, points, key, x_key, x_label, name, out, front=False):
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for order in sorted({p["order"] for p in points}):
+        pts = sorted((p for p in points if p["order"] == order), key=lambda p: p["epsilon"],
+                     reverse=True)
+        xs = [p[x_key] for p in pts]
+        ys = [max(p["error"][key], 1e-9) for p in pts]
+        ax.plot(xs, ys, "o-", color=COLOURS.get(order), label=f"order {order}")
+        for p, x, y in zip(pts, xs, ys):
+            ax.annotate(f"{p['epsilon']:g}", (x, y), textcoords="offset points", xytext=(4, 4),
+                        fontsize=7, color=COLOURS.get(order))
+    if front:
+        f = pareto(points, key)
+        ax.plot([p[x_key] for p in f], [max(p["error"][key], 1e-9) for p in f], "k--",
+                linewidth=1, label="Pareto front")
+    res = resolution(data, key)
+    if res:
+        ax.axhline(res, color="grey", linestyle=":", linewidth=1,
+                   label="reference vs its check solve")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(x_label)
+    ax.set_ylabel("L1 radiosity error (relative, "
+                  + ("pointwise" if key == "pointwise_l1" else "surface averages") + ")")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    ax.set_title(title(data, name.replace("_", " ")), fontsize=9)
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=120)
+    plt.close(fig)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir")
+    ap.add_argument("--out")
+    args = ap.parse_args(argv[1:])
+    data, points = load(args.dir)
+    if not points:
+        sys.exit("accuracy.py: no finished points with an error to draw")
+    out = args.out or os.path.join(args.dir, "figures")
+    os.makedirs(out, exist_ok=True)
+    for key in metrics(points):
+        suffix = "" if key == "l1" else "_pointwise"
+        draw(data, points, key, "wall_seconds", "solve time (s, median)",
+             "accuracy_time" + suffix, out, front=True)
+        draw(data, points, key, "elements", "elements", "accuracy_elements" + suffix, out)
+        print(f"accuracy.py: wrote accuracy_time{suffix} and accuracy_elements{suffix} "
+              f"(.png, .svg) to {out}")
+        crossover(points, key)
+    return 0
+
+
+def crossover(points, key):
+    for target in (1e-2, 1e-3):
+        best = cheapest(points, key, target)
+        cells = ", ".join(f"order {o}: {p['wall_seconds']:.3g} s (epsilon {p['epsilon']:g}, "
+                          f"{p['elements']} elements)" for o, p in sorted(best.items()))
+        print(f"cheapest to {key} <= {target:g}: {cells or 'none reached it'}")
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

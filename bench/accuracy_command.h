@@ -1,0 +1,32 @@
+// `hrad accuracy SCENE --orders … --epsilons … --out DIR`: what accuracy costs in time.
+//
+// Solves the scene sequentially at every (order, epsilon), repetitions interleaved (every
+// point once, then again), and measures each against a reference: the exact answers of an
+// analytic built-in, or else a converged solution computed once and cached in
+// DIR/reference.json (reused while its settings match). Writes DIR/accuracy.json, which
+// analysis/accuracy.py draws.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hrad {
+
+struct AccuracyArgs {
+  std::string scene;
+  std::vector<int> orders{1, 2, 3};
+  std::vector<double> epsilons{1e-2, 1e-3, 1e-4};
+  double convergence = 0.9999;
+  double min_area = 1e-6;
+  int repetitions = 3;
+  int reference_order = 3;
+  double reference_epsilon = 0;  // 0: a quarter of the smallest epsilon
+  int samples_per_side = 4;      // sample points per patch side (converged reference)
+  std::string out;
+  bool quiet = false;
+};
+
+// Throws std::invalid_argument (usage: exit 2) or SceneError for bad arguments or scenes.
+int RunAccuracy(const AccuracyArgs& args);
+
+}  // namespace hrad
