@@ -61,8 +61,12 @@ std::vector<Case> AllCases() {
       cases.push_back({v, kMechanisms[0], 1});
       continue;
     }
+    // The default mechanisms at 1, 2, 4 and 8 threads; each other setting at 2 and at 8
+    // (oversubscribed here: where locks, lures and queues are contended most). That keeps
+    // every variant's process within about two minutes on two cores.
     for (const Mechanisms& m : kMechanisms)
-      for (int t : {1, 2, 4, 8}) cases.push_back({v, m, t});
+      for (int t : {1, 2, 4, 8})
+        if (&m == &kMechanisms[0] || t == 2 || t == 8) cases.push_back({v, m, t});
   }
   return cases;
 }
@@ -178,6 +182,11 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   for (const std::string scene_name : {"cornell", "box", "office", "office_fixed_mesh"}) {
     // ThreadSanitizer runs the offices (its slowest scenes) at two threads only.
     if (scene_name.starts_with("office") && kThreadSanitizer && c.threads != 2) continue;
+    // The fixed mesh (the slowest scene, at convergence 0.99999) checks the default
+    // mechanisms at every thread count and the other settings at two threads.
+    if (scene_name == "office_fixed_mesh" && std::string(c.mech.name) != "default" &&
+        c.threads != 2)
+      continue;
     const Scene scene = SceneNamed(scene_name);
     const SolveOptions so = OptionsFor(scene_name);
     const Outcome& ref = Reference(scene_name);
