@@ -137,6 +137,15 @@ int RunSolve(SolveArgs a) {
   std::optional<Camera> camera_override;
   if (!a.camera.empty()) camera_override = ParseCamera(a.camera);
   Scene scene = LoadScene(a.scene);
+  if (!scene.warnings.empty() && !a.quiet) {
+    std::fprintf(stderr, "hrad: %zu repair warning%s while loading:\n", scene.warnings.size(),
+                 scene.warnings.size() == 1 ? "" : "s");
+    for (size_t i = 0; i < scene.warnings.size() && i < 5; ++i)
+      std::fprintf(stderr, "hrad: warning: %s\n", scene.warnings[i].c_str());
+    if (scene.warnings.size() > 5)
+      std::fprintf(stderr, "hrad: ... and %zu more (the result JSON's warnings)\n",
+                   scene.warnings.size() - 5);
+  }
   PendingOutputs outputs;  // reserved before the solve, so a bad path fails fast
   int json_h = -1, ply_h = -1, png_h = -1;
   try {

@@ -44,6 +44,10 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                 {"emitters", scene.EmitterCount()},
                 {"point_lights", scene.point_lights.size()},
                 {"area", scene.TotalArea()}};
+  // Repairs made while loading (the first 100 messages; the count is complete).
+  nlohmann::json messages = nlohmann::json::array();
+  for (size_t i = 0; i < scene.warnings.size() && i < 100; ++i) messages.push_back(scene.warnings[i]);
+  j["warnings"] = {{"count", scene.warnings.size()}, {"messages", messages}};
   j["config"] = {{"variant", run.variant},
                  {"threads", run.options.threads},
                  {"lazy_copy", run.options.lazy_copy},

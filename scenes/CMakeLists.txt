@@ -2,6 +2,7 @@
 add_library(hrad_scenes STATIC
   box_assembly.cpp
   builtin.cpp
+  coplanar_overlaps.cpp
   cornell.cpp
   exact_scenes.cpp
   hard_scenes.cpp

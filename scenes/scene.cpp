@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "scenes/coplanar_overlaps.h"
 #include "scenes/polygon.h"
 
 namespace hrad {
@@ -212,6 +213,7 @@ void SceneBuilder::SetCamera(const Camera& camera, const PartLocator& where) {
 
 Scene SceneBuilder::Build(const SourceLoc& loc) && {
   if (scene_.surfaces.empty()) throw SceneError(loc, "scene '" + scene_.name + "' has no surfaces");
+  LiftCoplanarOverlaps(scene_, &scene_.warnings);
   return std::move(scene_);
 }
 

@@ -107,6 +107,8 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<PointLight> point_lights;
   std::optional<Camera> camera;
+  // What was repaired while building it (scenes/coplanar_overlaps.h), one line each.
+  std::vector<std::string> warnings;
 
   Bounds3 Bounds() const;     // of every patch corner and point light
   double TotalArea() const;   // sum of patch areas
@@ -146,7 +148,8 @@ class SceneBuilder {
   // fov in (0, 180) degrees.
   void SetCamera(const Camera& camera, const PartLocator& where);
 
-  // Throws if the scene has no surfaces.
+  // Throws if the scene has no surfaces. Lifts coplanar overlapping surfaces apart (decals),
+  // with a warning each.
   Scene Build(const SourceLoc& loc = {}) &&;
 
  private:

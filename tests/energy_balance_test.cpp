@@ -80,6 +80,37 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
   }
 }
 
+// A rug modelled in the floor's very plane: neither hides the other, so before the repair the
+// light reaching the rug was counted on the floor beneath it too (+9.3 % of the emitted power here, at every order; the
+// SPLASH-2 room's rug gained +0.8 %). SceneBuilder now lifts the smaller surface off the
+// plane with a warning, and no energy is gained. Some is lost (1.0-1.5 %, falling with the
+// order): floor elements straddling the rug's edge spread the light of their visible part
+// over the part beneath the rug, which sends it into the rug's back.
+TEST(ClosedScenes, CoplanarRugIsLiftedAndGainsNoEnergy) {
+  SceneBuilder sb("box-rug");
+  sb.AddMaterial("lamp", {0.3, 0.3, 0.3}, {1, 1, 1});  // not black: every receiver counts
+  sb.AddMaterial("wall", {0.5, 0.5, 0.5}, {0, 0, 0});
+  sb.AddSurface("floor", "wall", testing::RectZ(0, 1, 0, 1, 0, true));
+  sb.AddSurface("rug", "wall", testing::RectZ(0.2, 0.7, 0.3, 0.8, 0, true));
+  sb.AddSurface("ceiling", "lamp", testing::RectZ(0, 1, 0, 1, 1, false));
+  sb.AddSurface("front", "wall", {{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}});
+  sb.AddSurface("back", "wall", {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}});
+  sb.AddSurface("left", "wall", {{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}});
+  sb.AddSurface("right", "wall", {{1, 0, 0}, {1, 0, 1}, {1, 1, 1}, {1, 1, 0}});
+  Scene scene = std::move(sb).Build();
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("'rug' overlaps 'floor'"), std::string::npos)
+      << scene.warnings[0];
+  for (int order = 1; order <= 3; ++order) {
+    SolveOptions o;
+    o.order = order;
+    o.convergence = 0.9999;
+    const auto r = testing::Solve(scene, o);
+    EXPECT_LE(Gain(r.energy), 1e-4) << "order " << order;
+    EXPECT_GE(Gain(r.energy), -0.02) << "order " << order;
+  }
+}
+
 // One transfer from an emitter whose unshot radiosity varies linearly across it, into the
 // plate it meets at right angles. Before, the near field weighed each cell of the emitter
 // by its mean: +5.6 % when the emitter is dark at the shared edge, -2.9 % when bright.

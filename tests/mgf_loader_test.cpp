@@ -374,7 +374,10 @@ TEST(MgfLoader, IncludeWithTransform) {
   const Scene scene = Load("o table\n\ti parts/leg.mgf -t 0 0 5\n\tf p q r\no\n");
   ASSERT_EQ(scene.surfaces.size(), 3u);
   EXPECT_EQ(scene.surfaces[0].vertices[0], (Vec3{1, 0, 5}));
-  EXPECT_EQ(scene.surfaces[1].vertices[0], (Vec3{1, 1, 5}));
+  // The first two faces coincide, so Build lifts one off the other by 1e-5 of the scene's
+  // diagonal (scenes/coplanar_overlaps.h) and says so.
+  EXPECT_LT(Length(scene.surfaces[1].vertices[0] - Vec3{1, 1, 5}), 1e-4);
+  EXPECT_EQ(scene.warnings.size(), 1u);
   EXPECT_EQ(scene.surfaces[2].vertices[0], (Vec3{1, 0, 0}));  // the vertices stay defined
   EXPECT_EQ(scene.surfaces[2].name, "table/2");
   EXPECT_THAT(scene.surfaces[1].loc.file, HasSubstr("more.mgf"));
