@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Figures of what accuracy costs in time, from `hrad accuracy ... --out DIR`.
 
-    /usr/bin/python3 analysis/accuracy.py DIR [--out FIGDIR]
+    /usr/bin/python3 analysis/accuracy.py DIR... [--out FIGDIR]
 
 Reads DIR/accuracy.json and writes, PNG and SVG (default into DIR/figures), for the L1
 error of the surfaces' averages and, against a converged reference, also pointwise
@@ -109,7 +109,10 @@ def draw(data, points, key, x_key, x_label, name, out, front=False):
                   + ("pointwise" if key == "pointwise_l1" else "surface averages") + ")")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    ax.set_title(title(data, name.replace("_", " ")), fontsize=9)
+    what = "error versus solve time" if x_key == "wall_seconds" else "error versus elements"
+    if key == "pointwise_l1":
+        what += " (pointwise)"
+    ax.set_title(title(data, what), fontsize=9)
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=120)
@@ -118,14 +121,22 @@ def draw(data, points, key, x_key, x_label, name, out, front=False):
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir")
-    ap.add_argument("--out")
+    ap.add_argument("dirs", nargs="+", metavar="DIR")
+    ap.add_argument("--out", help="figure directory (one DIR only; default DIR/figures)")
     args = ap.parse_args(argv[1:])
-    data, points = load(args.dir)
+    if args.out and len(args.dirs) > 1:
+        sys.exit("accuracy.py: --out takes one DIR")
+    for d in args.dirs:
+        figures(d, args.out or os.path.join(d, "figures"))
+    return 0
+
+
+def figures(directory, out):
+    data, points = load(directory)
     if not points:
-        sys.exit("accuracy.py: no finished points with an error to draw")
-    out = args.out or os.path.join(args.dir, "figures")
+        sys.exit(f"accuracy.py: {directory}: no finished points with an error to draw")
     os.makedirs(out, exist_ok=True)
+    print(f"{data['scene']} ({directory}):")
     for key in metrics(points):
         suffix = "" if key == "l1" else "_pointwise"
         draw(data, points, key, "wall_seconds", "solve time (s, median)",
@@ -134,7 +145,6 @@ def main(argv):
         print(f"accuracy.py: wrote accuracy_time{suffix} and accuracy_elements{suffix} "
               f"(.png, .svg) to {out}")
         crossover(points, key)
-    return 0
 
 
 def crossover(points, key):

@@ -54,5 +54,6 @@ hrad_add_test(cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(cli_test hrad)
 hrad_add_test(accuracy_test hrad_bench nlohmann_json::nlohmann_json)
-target_compile_definitions(accuracy_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
+target_compile_definitions(accuracy_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>"
+                                                HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(accuracy_test hrad)

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -126,6 +127,17 @@ TEST(AccuracyCommand, ConvergedReferenceIsCachedAndReused) {
   EXPECT_NE(second.output.find("reference from"), std::string::npos) << second.output;
   EXPECT_EQ(ReadJson(dir / "accuracy.json")["points"][0]["error"],
             j["points"][0]["error"]);
+
+  // The figures of that directory (skipped where Debian's matplotlib is missing).
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' 2>/dev/null") != 0)
+    GTEST_SKIP() << "no matplotlib for /usr/bin/python3";
+  const std::string draw = "/usr/bin/python3 " HRAD_SOURCE_DIR "/analysis/accuracy.py " +
+                           dir.string() + " 2>&1";
+  ASSERT_EQ(std::system(draw.c_str()), 0) << draw;
+  for (const char* name : {"accuracy_time", "accuracy_elements", "accuracy_time_pointwise",
+                           "accuracy_elements_pointwise"})
+    for (const char* ext : {".png", ".svg"})
+      EXPECT_GT(fs::file_size(dir / "figures" / (std::string(name) + ext)), 1000u) << name << ext;
 }
 
 TEST(AccuracyCommand, BadArgumentsExit2AndWriteNothing) {
