@@ -17,6 +17,7 @@
 #include "bench/output_file.h"
 #include "bench/papi_counters.h"
 #include "bench/result_json.h"
+#include "variants/arena.h"
 #include "variants/registry.h"
 #include "scenes/builtin.h"
 #include "scenes/load.h"
@@ -38,6 +39,7 @@ struct SolveArgs {
   std::string variant = "sequential";
   VariantOptions variant_options;
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized", pin = "none";
+  std::string scheduler = "paper";
   std::string json_out, ply_out, png_out;
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
   int width = 640, height = 480, samples = 2;
@@ -121,7 +123,13 @@ int RunSolve(SolveArgs a) {
   a.variant_options.lazy_copy = ParseOnOff("--lazy-copy", a.lazy_copy);
   a.variant_options.lures = ParseOnOff("--lures", a.lures);
   if (!ParseArena(a.arena, &a.variant_options.arena))
-    throw UsageError("--arena must be thread, global or system, got '" + a.arena + "'");
+    throw UsageError("--arena must be thread, global, system, mimalloc or jemalloc, got '" +
+                     a.arena + "'");
+  if (const std::string why = ArenaUnavailable(a.variant_options.arena); !why.empty())
+    throw UsageError("--arena " + a.arena + ": " + why);
+  if (const std::string why = SchedulerRefuses(a.scheduler, a.variant); !why.empty())
+    throw UsageError("--scheduler: " + why);
+  a.variant_options.scheduler = a.scheduler;
   if (!ParseQueue(a.queue, &a.variant_options.queue))
     throw UsageError("--queue must be naive or optimized, got '" + a.queue + "'");
   PinPolicy pin;
@@ -235,7 +243,11 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   cmd_solve->add_option("--lures", solve.lures, "Lures for locked receivers: on or off")
       ->capture_default_str();
-  cmd_solve->add_option("--arena", solve.arena, "Element allocator: thread, global or system")
+  cmd_solve->add_option("--arena", solve.arena,
+                        "Element allocator: thread, global, system, mimalloc or jemalloc")
+      ->capture_default_str();
+  cmd_solve->add_option("--scheduler", solve.scheduler,
+                        "Emitter choice and transfer order: paper, locality, stealing, tbb")
       ->capture_default_str();
   cmd_solve->add_option("--queue", solve.queue, "Sorted-list management: naive or optimized")
       ->capture_default_str();

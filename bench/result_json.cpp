@@ -50,6 +50,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"lures", run.options.lures},
                  {"arena", ArenaName(run.options.arena)},
                  {"queue", QueueName(run.options.queue)},
+                 {"scheduler", run.options.scheduler},
                  {"pin", run.pin},
                  {"order", o.order},
                  {"epsilon", o.epsilon},
@@ -114,9 +115,28 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                        {"idle_task_cycles", w.idle_task_cycles},
                        {"idle_barrier_cycles", w.idle_barrier_cycles},
                        {"lock_wait_cycles", wait},
+                       {"tasks", w.tasks},
+                       {"steals", w.steals},
                        {"pu", i < run.pinned.size() ? run.pinned[i] : -1}});
   }
   j["threads"] = threads;
+  {
+    uint64_t tasks = 0, steals = 0, idle = 0;
+    int ran = 0;
+    for (const WorkerCounters& w : vstats.workers) {
+      tasks += w.tasks;
+      steals += w.steals;
+      idle += w.idle_task_cycles + w.idle_barrier_cycles;
+      ran += w.tasks > 0;
+    }
+    j["scheduler"] = {{"name", run.options.scheduler},
+                      {"runtime_concurrency", vstats.scheduler.runtime_concurrency},
+                      {"workers_with_tasks", ran},
+                      {"tasks", tasks},
+                      {"steals", steals},
+                      {"deferred", vstats.scheduler.deferred},
+                      {"idle_cycles", idle}};
+  }
   j["cycles_per_second"] = hz;
   j["lures"] = {{"lures", vstats.lures.lures},
                 {"merged_directly", vstats.lures.merged_directly},
@@ -126,11 +146,15 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"elements_copied", vstats.copies.elements_copied},
                  {"elements_pushed", vstats.copies.elements_pushed}};
   const MemoryStats& m = vstats.memory;
+  // Reserved is unknown where an allocator library cannot tell: null, and said so.
+  const nlohmann::json reserved = m.reserved_known ? nlohmann::json(m.bytes_reserved) : nlohmann::json();
+  const nlohmann::json utilisation =
+      !m.reserved_known ? nlohmann::json()
+      : nlohmann::json(m.bytes_reserved > 0 ? static_cast<double>(m.bytes_in_use) / m.bytes_reserved : 0.0);
   j["memory"] = {{"element_bytes_in_use", m.bytes_in_use},
-                 {"element_bytes_reserved", m.bytes_reserved},
-                 {"utilisation", m.bytes_reserved > 0
-                                     ? static_cast<double>(m.bytes_in_use) / m.bytes_reserved
-                                     : 0.0},
+                 {"element_bytes_reserved", reserved},
+                 {"reserved_available", m.reserved_known},
+                 {"utilisation", utilisation},
                  {"arena", ArenaName(run.options.arena)},
                  {"peak_rss_bytes", PeakRssBytes()}};
   j["papi"] = run.papi;

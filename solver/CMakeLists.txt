@@ -18,4 +18,6 @@ add_library(hrad_solver STATIC
   transfer.cpp
   visibility.cpp
 )
-target_link_libraries(hrad_solver PUBLIC hrad_scenes embree Threads::Threads)
+# oneTBB: Embree's tasking; the scene build runs in a one-thread arena (visibility.cpp).
+find_package(TBB REQUIRED)
+target_link_libraries(hrad_solver PUBLIC hrad_scenes embree TBB::tbb Threads::Threads)

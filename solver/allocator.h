@@ -14,12 +14,14 @@ struct MemoryStats {
   int64_t bytes_reserved = 0;  // obtained from the system for blocks
   int64_t allocations = 0;
   int64_t frees = 0;
+  bool reserved_known = true;  // false where an allocator cannot tell what it reserved
 
   MemoryStats& operator+=(const MemoryStats& o) {
     bytes_in_use += o.bytes_in_use;
     bytes_reserved += o.bytes_reserved;
     allocations += o.allocations;
     frees += o.frees;
+    reserved_known = reserved_known && o.reserved_known;
     return *this;
   }
 };

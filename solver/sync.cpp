@@ -16,6 +16,8 @@ const char* LockClassName(LockClass c) {
     case LockClass::kReceiver: return "receiver";
     case LockClass::kPendingLures: return "pending_lures";
     case LockClass::kAllocator: return "allocator";
+    case LockClass::kTaskDeque: return "task_deque";
+    case LockClass::kEmitterSelection: return "emitter_selection";
     case LockClass::kCount: break;
   }
   return "?";

@@ -23,6 +23,8 @@ enum class LockClass : uint8_t {
   kReceiver,     // one surface's hierarchy while it receives
   kPendingLures, // one surface's list of lures waiting to be merged
   kAllocator,    // the global element heap
+  kTaskDeque,    // one worker's deque of transfers (stealing scheduler)
+  kEmitterSelection,  // choosing and finishing emitters (stealing and tbb schedulers)
   kCount
 };
 inline constexpr int kLockClasses = static_cast<int>(LockClass::kCount);
@@ -58,6 +60,8 @@ struct alignas(64) WorkerCounters {
   uint64_t idle_task_cycles = 0;     // waiting for a task
   uint64_t idle_barrier_cycles = 0;  // waiting at the final barrier
   uint64_t busy_cycles = 0;          // from start to stop, minus idle
+  uint64_t tasks = 0;                // units of work taken: transfers, or shots (emitter level)
+  uint64_t steals = 0;               // of those, taken from another worker's deque
   uint64_t start_cycles = 0, stop_cycles = 0;
 };
 

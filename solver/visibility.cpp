@@ -2,6 +2,7 @@
 #include "solver/visibility.h"
 
 #include <embree3/rtcore.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -66,7 +67,10 @@ void ErrorCallback(void*, RTCError code, const char* message) {
 }  // namespace
 
 Visibility::Visibility(const Scene& scene) {
-  device_ = rtcNewDevice("threads=1");
+  // No thread count: Embree would cap oneTBB's parallelism for the whole process to it (a
+  // tbb::global_control), starving the tbb scheduler. The build is kept on one thread by
+  // its own arena instead (below), as "threads=1" did.
+  device_ = rtcNewDevice(nullptr);
   if (device_ == nullptr) throw std::runtime_error("cannot create an Embree device");
   rtcSetDeviceErrorFunction(device_, ErrorCallback, nullptr);
   scene_ = rtcNewScene(device_);
@@ -96,7 +100,7 @@ Visibility::Visibility(const Scene& scene) {
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);
-  rtcCommitScene(scene_);
+  tbb::task_arena(1).execute([&] { rtcCommitScene(scene_); });
 }
 
 Visibility::~Visibility() {

@@ -1,9 +1,11 @@
 // One test body for every registered variant and every mechanism setting, at 1, 2, 4 and 8
 // threads (oversubscribed on small machines): the per-surface radiosity agrees with the
 // sequential answer, closed scenes keep their energy, and no run deadlocks (a watchdog
-// fails the test instead of hanging).
+// fails the test instead of hanging). The same body runs every other scheduler and the
+// library arenas (mimalloc, jemalloc) on the small scenes ("Schedulers/...").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,10 +50,16 @@ const Mechanisms kMechanisms[] = {
     {"full_copy_no_lures", false, false},
 };
 
+// Beside the schedulers: the library arenas.
+const Mechanisms kMimalloc = {"mimalloc_arena", true, true, ArenaKind::kMimalloc};
+const Mechanisms kJemalloc = {"jemalloc_arena", true, true, ArenaKind::kJemalloc};
+
 struct Case {
   std::string variant;
   Mechanisms mech;
   int threads;
+  std::string scheduler = "paper";
+  bool small = false;  // the Cornell box and the closed box only (and the fixed-mesh office at 2)
 };
 
 std::vector<Case> AllCases() {
@@ -63,6 +71,25 @@ std::vector<Case> AllCases() {
     }
     for (const Mechanisms& m : kMechanisms)
       for (int t : {1, 2, 4, 8}) cases.push_back({v, m, t});
+  }
+  return cases;
+}
+
+// Every scheduler but the paper's (above) on every variant it schedules, with and without
+// lures; the library arenas under the paper's and the stealing schedulers. Small scenes.
+std::vector<Case> SchedulerCases() {
+  std::vector<Case> cases;
+  for (const std::string& s : SchedulerNames()) {
+    for (const std::string& v : VariantRegistry::Names()) {
+      if (v == "sequential" || !SchedulerRefuses(s, v).empty()) continue;
+      if (s != "paper") {
+        for (const Mechanisms& m : {kMechanisms[0], kMechanisms[2]})
+          for (int t : {1, 2, 4}) cases.push_back({v, m, t, s, true});
+      }
+      if (s == "paper" || s == "stealing")
+        for (const Mechanisms& m : {kMimalloc, kJemalloc})
+          for (int t : {2, 4}) cases.push_back({v, m, t, s, true});
+    }
   }
   return cases;
 }
@@ -175,13 +202,17 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   vo.lures = c.mech.lures;
   vo.arena = c.mech.arena;
   vo.queue = c.mech.queue;
+  vo.scheduler = c.scheduler;
   for (const std::string scene_name : {"cornell", "box", "office", "office_fixed_mesh"}) {
+    if (c.small && (scene_name == "office" || (scene_name == "office_fixed_mesh" && c.threads != 2)))
+      continue;
     // ThreadSanitizer runs the offices (its slowest scenes) at two threads only.
     if (scene_name.starts_with("office") && kThreadSanitizer && c.threads != 2) continue;
     const Scene scene = SceneNamed(scene_name);
     const SolveOptions so = OptionsFor(scene_name);
     const Outcome& ref = Reference(scene_name);
-    const Outcome got = RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.mech.name);
+    const Outcome got =
+        RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.scheduler + "/" + c.mech.name);
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
     if (scene_name == "office") {
@@ -212,6 +243,82 @@ INSTANTIATE_TEST_SUITE_P(All, EveryVariant, ::testing::ValuesIn(AllCases()),
                            return param_info.param.variant + "_" + param_info.param.mech.name +
                                   "_" + std::to_string(param_info.param.threads);
                          });
+
+INSTANTIATE_TEST_SUITE_P(Schedulers, EveryVariant, ::testing::ValuesIn(SchedulerCases()),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           return param_info.param.variant + "_" + param_info.param.scheduler +
+                                  "_" + param_info.param.mech.name + "_" +
+                                  std::to_string(param_info.param.threads);
+                         });
+
+// Unsupported combinations are refused by name, before and at the solve.
+TEST(SchedulerRegistry, NamesAndRefusals) {
+  const std::vector<std::string> names = SchedulerNames();
+  for (const char* s : {"paper", "stealing", "tbb", "locality"})
+    EXPECT_NE(std::find(names.begin(), names.end(), s), names.end()) << s;
+  for (const std::string& v : VariantRegistry::Names()) EXPECT_EQ(SchedulerRefuses("paper", v), "");
+  EXPECT_EQ(SchedulerRefuses("stealing", "transfer"), "");
+  EXPECT_EQ(SchedulerRefuses("tbb", "transfer"), "");
+  EXPECT_EQ(SchedulerRefuses("locality", "emitter"), "");
+  EXPECT_NE(SchedulerRefuses("tbb", "emitter").find("it schedules: transfer"), std::string::npos);
+  EXPECT_NE(SchedulerRefuses("stealing", "sequential"), "");
+  EXPECT_NE(SchedulerRefuses("fifo", "transfer").find("no scheduler 'fifo'"), std::string::npos);
+  VariantOptions vo;
+  vo.scheduler = "fifo";
+  EXPECT_NE(vo.Validate(), "");
+  vo.scheduler = "tbb";
+  Solver core(MakeBuiltinScene("parallel-plates"), SolveOptions{});
+  Probe probe;
+  EXPECT_THROW(VariantRegistry::Create("emitter")->Solve(core, vo, probe), std::invalid_argument);
+}
+
+// Each scheduler reports its locks, its workers' tasks and their idle time.
+TEST(Schedulers, ReportLocksTasksAndIdleTime) {
+  SolveOptions so;
+  so.epsilon = 1e-3;
+  auto lock = [](const Outcome& o, LockClass c) {
+    uint64_t n = 0;
+    for (const WorkerCounters& w : o.stats.workers) n += w.locks[static_cast<int>(c)].acquisitions;
+    return n;
+  };
+  for (const std::string& s : SchedulerNames()) {
+    VariantOptions vo;
+    vo.threads = 2;
+    vo.scheduler = s;
+    const Outcome o = RunWithWatchdog(MakeBuiltinScene("cornell"), so, "transfer", vo, s);
+    ASSERT_EQ(o.stats.workers.size(), 2u) << s;
+    EXPECT_EQ(o.stats.scheduler.runtime_concurrency, 2) << s;  // oneTBB's own count for tbb
+    uint64_t tasks = 0;
+    for (const WorkerCounters& w : o.stats.workers) {
+      tasks += w.tasks;
+      EXPECT_LE(w.idle_task_cycles, w.stop_cycles - w.start_cycles) << s;
+      EXPECT_LE(w.busy_cycles, w.stop_cycles - w.start_cycles) << s;
+    }
+    EXPECT_GT(tasks, 0u) << s;
+    EXPECT_GT(lock(o, LockClass::kReceiver), 0u) << s;
+    if (s == "paper" || s == "locality") EXPECT_GT(lock(o, LockClass::kTaskManager), 0u) << s;
+    if (s == "stealing") EXPECT_GT(lock(o, LockClass::kTaskDeque), 0u);
+    if (s == "stealing" || s == "tbb") {
+      EXPECT_GT(lock(o, LockClass::kEmitterSelection), 0u) << s;
+      EXPECT_EQ(lock(o, LockClass::kTaskManager), 0u) << s;
+    }
+  }
+}
+
+// The library arenas say what they hold from the system.
+TEST(Mechanisms, LibraryArenasReportReservedBytes) {
+  SolveOptions so;
+  so.epsilon = 1e-3;
+  for (ArenaKind a : {ArenaKind::kMimalloc, ArenaKind::kJemalloc}) {
+    VariantOptions vo;
+    vo.threads = 2;
+    vo.arena = a;
+    const Outcome o = RunWithWatchdog(MakeBuiltinScene("cornell"), so, "transfer", vo, ArenaName(a));
+    EXPECT_TRUE(o.stats.memory.reserved_known) << ArenaName(a);
+    EXPECT_GT(o.stats.memory.bytes_in_use, 0) << ArenaName(a);
+    EXPECT_LE(o.stats.memory.bytes_in_use, o.stats.memory.bytes_reserved) << ArenaName(a);
+  }
+}
 
 // Mechanisms report what they did.
 TEST(Mechanisms, AreReportedWhereTheyAct) {

@@ -5,14 +5,36 @@
 
 #include <cstdlib>
 #include <new>
+#include <stdexcept>
 #include <thread>
 
 namespace hrad {
 namespace {
 
+// The worker calling: its counter slot if it has one (a oneTBB slot may pass between
+// threads, never run on two at once), else the thread.
 const void* ThisThread() {
+  if (const WorkerCounters* slot = CurrentWorkerCounters()) return slot;
   static thread_local char marker;
   return &marker;
+}
+
+// ThreadSanitizer does not see the libraries' own synchronisation: a block's reuse by
+// another thread follows its free.
+#if defined(__SANITIZE_THREAD__)
+extern "C" void __tsan_acquire(void* addr);
+extern "C" void __tsan_release(void* addr);
+void ReusedAfterFree(void* raw) { __tsan_acquire(raw); }
+void FreedForReuse(void* raw) { __tsan_release(raw); }
+#else
+void ReusedAfterFree(void*) {}
+void FreedForReuse(void*) {}
+#endif
+
+const MallocLibrary* LibraryOf(ArenaKind kind, std::string* error) {
+  if (kind == ArenaKind::kMimalloc) return Mimalloc(error);
+  if (kind == ArenaKind::kJemalloc) return Jemalloc(error);
+  return nullptr;
 }
 
 }  // namespace
@@ -97,6 +119,41 @@ MemoryStats SystemAllocator::Stats() const {
   return s;
 }
 
+void* LibraryHeap::Allocate(size_t bytes) {
+  void* raw = library_.allocate(bytes + kHeaderBytes);
+  if (raw == nullptr) throw std::bad_alloc();
+  ReusedAfterFree(raw);
+  in_use_.fetch_add(static_cast<int64_t>(bytes), std::memory_order_relaxed);
+  allocations_.fetch_add(1, std::memory_order_relaxed);
+  return Stamp(raw, bytes);
+}
+
+void LibraryHeap::Free(void* p, size_t bytes) {
+  in_use_.fetch_sub(static_cast<int64_t>(bytes), std::memory_order_relaxed);
+  frees_.fetch_add(1, std::memory_order_relaxed);
+  void* raw = RawOf(p);
+  FreedForReuse(raw);
+  library_.free(raw);
+}
+
+MemoryStats LibraryHeap::Stats() const {
+  MemoryStats s;
+  s.bytes_in_use = in_use_.load();
+  s.allocations = allocations_.load();
+  s.frees = frees_.load();
+  const int64_t reserved = library_.reserved();
+  if (reserved >= 0) s.bytes_reserved = reserved;
+  else s.reserved_known = false;
+  return s;
+}
+
+std::string ArenaUnavailable(ArenaKind kind) {
+  std::string error;
+  if (kind == ArenaKind::kMimalloc || kind == ArenaKind::kJemalloc)
+    if (LibraryOf(kind, &error) == nullptr) return error;
+  return "";
+}
+
 Arenas Arenas::Make(ArenaKind kind, int workers) {
   Arenas a;
   if (kind == ArenaKind::kThread) {
@@ -106,10 +163,16 @@ Arenas Arenas::Make(ArenaKind kind, int workers) {
     }
     return a;
   }
-  if (kind == ArenaKind::kGlobal)
+  std::string error;
+  if (kind == ArenaKind::kGlobal) {
     a.owned.push_back(std::make_unique<GlobalHeap>());
-  else
+  } else if (kind == ArenaKind::kSystem) {
     a.owned.push_back(std::make_unique<SystemAllocator>());
+  } else {
+    const MallocLibrary* library = LibraryOf(kind, &error);
+    if (library == nullptr) throw std::invalid_argument("--arena " + std::string(ArenaName(kind)) + ": " + error);
+    a.owned.push_back(std::make_unique<LibraryHeap>(*library));
+  }
   a.per_worker.assign(workers, a.owned.back().get());
   return a;
 }

@@ -1,19 +1,25 @@
 // Element allocators for the parallel variants (the paper's section 4.4): per-thread arenas
 // whose blocks carry their arena so any thread can free them; one global heap behind one
-// instrumented lock (the paper's bottleneck); and the C library's allocator.
+// instrumented lock (the paper's bottleneck); the C library's allocator; and two modern
+// general-purpose ones, mimalloc and jemalloc, private to the element blocks.
 #pragma once
 
 #include <atomic>
 #include <memory>
 #include <vector>
 
+#include <string>
+
 #include "solver/allocator.h"
 #include "solver/sync.h"
+#include "variants/malloc_library.h"
 #include "variants/variant.h"
 
 namespace hrad {
 
-// Owner thread: a single-threaded arena, no lock. A block freed by another thread goes onto
+// Owner worker (the thread whose counter slot allocated first, or the thread itself outside
+// a measured run; oneTBB may run one slot on several threads in turn): a single-threaded
+// arena, no lock. A block freed by another thread goes onto
 // the arena's lock-free remote list, which the owner takes back on its next allocation.
 class ThreadArena final : public ElementAllocator {
  public:
@@ -60,6 +66,25 @@ class SystemAllocator final : public ElementAllocator {
  private:
   std::atomic<int64_t> in_use_{0}, allocations_{0}, frees_{0};
 };
+
+// mimalloc or jemalloc, thread-safe by themselves (per-thread heaps / caches). Reserved is
+// what the library says it holds from the system, unknown if it cannot tell.
+class LibraryHeap final : public ElementAllocator {
+ public:
+  explicit LibraryHeap(const MallocLibrary& library) : library_(library) {}
+  void* Allocate(size_t bytes) override;
+  MemoryStats Stats() const override;
+
+ protected:
+  void Free(void* p, size_t bytes) override;
+
+ private:
+  const MallocLibrary& library_;
+  std::atomic<int64_t> in_use_{0}, allocations_{0}, frees_{0};
+};
+
+// Why an arena kind cannot be used here (a library that does not load), or "".
+std::string ArenaUnavailable(ArenaKind kind);
 
 // The allocators of a run: one per worker (thread arenas) or one shared by all.
 struct Arenas {

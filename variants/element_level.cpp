@@ -15,6 +15,7 @@ class ElementLevel final : public Variant {
  public:
   std::string_view Name() const override { return "element"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
+    MakeScheduler(options, Name());  // transfers in sequential order: the paper's alone
     const auto start = std::chrono::steady_clock::now();
     InitializeCore(core);
     SharedState state(core, options);
@@ -102,7 +103,9 @@ class ElementLevel final : public Variant {
         w.counters->idle_task_cycles += ReadCycles() - t1;
       }
     });
-    return FinishRun(state, workers, counters, arenas, shots, start);
+    VariantStats stats = FinishRun(state, workers, counters, arenas, shots, start);
+    stats.scheduler.runtime_concurrency = n;
+    return stats;
   }
 };
 

@@ -1,5 +1,6 @@
 // Emitter-level parallelism (the paper's section 3.2, first granularity): each worker shoots
-// a whole emitting surface, all its transfers, then takes the next one.
+// a whole emitting surface, all its transfers, then takes the next one. The scheduler's
+// policy picks the emitters and orders each one's receivers.
 #include <algorithm>
 #include <condition_variable>
 #include <mutex>
@@ -7,7 +8,7 @@
 
 #include "variants/registry.h"
 #include "variants/run_common.h"
-#include "variants/task_manager.h"
+#include "variants/scheduler.h"
 
 namespace hrad {
 namespace {
@@ -16,6 +17,7 @@ class EmitterLevel final : public Variant {
  public:
   std::string_view Name() const override { return "emitter"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
+    const std::unique_ptr<Scheduler> scheduler = MakeScheduler(options, Name());
     const auto start = std::chrono::steady_clock::now();
     InitializeCore(core);
     SharedState state(core, options);
@@ -30,6 +32,7 @@ class EmitterLevel final : public Variant {
     int active = 0;
     std::vector<int> shooting;  // emitters being shot
     bool stopping = false;
+    const Scheduler::Eligible eligible = [&](int id) { return !state.shooting(id); };
 
     RunWorkers(workers, counters, probe, [&](Worker& w) {
       for (;;) {
@@ -43,12 +46,7 @@ class EmitterLevel final : public Variant {
                               shots >= core.options().max_shots))
               stopping = true;
             if (!stopping) {
-              e = state.list().Top([&](int id) { return !state.shooting(id); });
-              // Nearly sequential order, as in the task manager: not while a surface being
-              // shot holds far more unshot power.
-              double strongest = 0;
-              for (int s : shooting) strongest = std::max(strongest, state.list().Key(s));
-              if (e >= 0 && state.list().Key(e) < TaskManager::kMinShare * strongest) e = -1;
+              e = scheduler->PickEmitter(state, eligible, shooting);
               if (e >= 0) break;
             }
             if (active == 0) {
@@ -73,9 +71,10 @@ class EmitterLevel final : public Variant {
           shooting.push_back(e);
           shot = shots++;
           ++active;
-          state.SetNextHint(state.list().Top([&](int id) { return !state.shooting(id); }));
+          state.SetNextHint(scheduler->LikelyNextEmitter(state, eligible));
         }
-        Shoot(state, e, shot, w);
+        ++w.counters->tasks;
+        Shoot(state, *scheduler, e, shot, w);
         {
           std::lock_guard<InstrumentedMutex> lock(select_lock);
           --active;
@@ -85,18 +84,21 @@ class EmitterLevel final : public Variant {
         clock.Maybe(probe, state, shots);
       }
     });
-    return FinishRun(state, workers, counters, arenas, shots.load(), start);
+    VariantStats stats = FinishRun(state, workers, counters, arenas, shots.load(), start);
+    stats.scheduler.runtime_concurrency = options.threads;
+    return stats;
   }
 
  private:
   // All transfers of one emitter. Without lures, a receiver being shot by another worker is
   // deferred; if some are, this worker makes its copy independent and releases its own
   // emitter first, so two workers never wait on each other's emitter.
-  static void Shoot(SharedState& state, int e, int64_t shot, Worker& w) {
+  static void Shoot(SharedState& state, Scheduler& scheduler, int e, int64_t shot, Worker& w) {
     Solver& core = state.core();
     Element* copy = w.copy->For(e, shot, core.root(e), w.ctx, w.copies);
     std::vector<int> deferred, receivers;
     core.ShotReceivers(e, core.root(e), shot, w.ctx, receivers);
+    scheduler.OrderReceivers(core, e, receivers);
     for (int r : receivers)
       if (!state.Receive(e, copy, r, w)) deferred.push_back(r);
     if (deferred.empty()) {

@@ -1,7 +1,17 @@
 // Shared start-up and wrap-up of the parallel variants.
 #include "variants/run_common.h"
 
+#include <stdexcept>
+
+#include "variants/registry.h"
+
 namespace hrad {
+
+std::unique_ptr<Scheduler> MakeScheduler(const VariantOptions& options, std::string_view variant) {
+  const std::string why = SchedulerRefuses(options.scheduler, std::string(variant));
+  if (!why.empty()) throw std::invalid_argument(why);
+  return SchedulerRegistry::Create(options.scheduler);
+}
 
 void InitializeCore(Solver& core) {
   TransferContext ctx;

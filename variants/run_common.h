@@ -3,11 +3,19 @@
 
 #include <chrono>
 
+#include <memory>
+#include <string_view>
+
 #include "variants/arena.h"
+#include "variants/scheduler.h"
 #include "variants/shared_state.h"
 #include "variants/worker_pool.h"
 
 namespace hrad {
+
+// The scheduler options name; throws std::invalid_argument (a usage error) if it does not
+// schedule this variant.
+std::unique_ptr<Scheduler> MakeScheduler(const VariantOptions& options, std::string_view variant);
 
 // Direct light and emission (single-threaded, on the core's own allocator).
 void InitializeCore(Solver& core);

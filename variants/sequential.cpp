@@ -1,4 +1,6 @@
 // The sequential variant: Algorithm 1 on the calling thread, the reference for the others.
+#include <stdexcept>
+
 #include "variants/registry.h"
 
 namespace hrad {
@@ -8,7 +10,10 @@ class Sequential final : public Variant {
  public:
   std::string_view Name() const override { return "sequential"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
+    if (const std::string why = SchedulerRefuses(options.scheduler, "sequential"); !why.empty())
+      throw std::invalid_argument(why);
     VariantStats stats;
+    stats.scheduler.runtime_concurrency = 1;
     stats.workers.resize(1);
     WorkerCounters& w = stats.workers[0];
     SetCurrentWorkerCounters(&w);

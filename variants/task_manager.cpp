@@ -4,10 +4,14 @@
 #include <algorithm>
 #include <mutex>
 
+#include "variants/run_common.h"
+#include "variants/worker_pool.h"
+
 namespace hrad {
 
-TaskManager::TaskManager(SharedState& state, int workers)
+TaskManager::TaskManager(SharedState& state, Scheduler& policy, int workers)
     : state_(state),
+      policy_(policy),
       remaining_(state.core().patch_count(), 0),
       incoming_(state.core().patch_count(), 0),
       refill_(workers) {}
@@ -22,25 +26,22 @@ bool TaskManager::SelectEmitterLocked(Worker& w, std::unique_lock<InstrumentedMu
   // Without lures a surface still owed transfers cannot be shot: its emitter lock would
   // make those transfers wait on it while its own wait on theirs (a deadlock).
   const bool lures = state_.options().lures;
-  auto eligible = [&](int id) { return !state_.shooting(id) && (lures || incoming_[id] == 0); };
-  const int e = state_.list().Top(eligible);
+  const Scheduler::Eligible eligible = [&](int id) {
+    return !state_.shooting(id) && (lures || incoming_[id] == 0);
+  };
+  const int e = policy_.PickEmitter(state_, eligible, shooting_);
   if (e < 0) return false;
-  // Nearly sequential order: a surface far weaker than one still being shot would be shot
-  // too early (the strong one's light has not arrived yet) and shot again later; wait for
-  // in-flight work instead, unless there is none.
-  double strongest = 0;  // keys of surfaces being shot are their power before the shot
-  for (int s : shooting_) strongest = std::max(strongest, state_.list().Key(s));
-  if (!shooting_.empty() && state_.list().Key(e) < kMinShare * strongest) return false;
   shooting_.push_back(e);
   state_.BeginEmitter(e);
   const int64_t shot = shots_++;
-  state_.SetNextHint(state_.list().Top(eligible));
+  state_.SetNextHint(policy_.LikelyNextEmitter(state_, eligible));
   // The receivers (culling casts thousands of rays) are found outside the lock, while the
   // shot counts as in flight; without lures the lock stays held, since a surface must not
   // be chosen before the transfers owed to it are queued (see eligible).
   ++in_flight_;
   if (lures) lock.unlock();
   core.ShotReceivers(e, core.root(e), shot, w.ctx, w.receivers);
+  policy_.OrderReceivers(core, e, w.receivers);
   if (lures) lock.lock();
   for (int r : w.receivers) {
     queue_.push_back({e, r, shot});
@@ -110,6 +111,20 @@ void TaskManager::Done(Worker& w, const Task& task) {
     shooting_.erase(std::find(shooting_.begin(), shooting_.end(), task.emitter));
   }
   wake_.notify_all();
+}
+
+int64_t RunTaskManager(TransferRun& run, Scheduler& policy) {
+  TaskManager tasks(run.state, policy, static_cast<int>(run.workers.size()));
+  RunWorkers(run.workers, run.counters, run.probe, [&](Worker& w) {
+    Task t;
+    while (tasks.Next(w, &t)) {
+      RunTransfer(run.state, w, t);
+      tasks.Done(w, t);
+      run.clock.Maybe(run.probe, run.state, tasks.shots());
+    }
+  });
+  run.stats.runtime_concurrency = static_cast<int>(run.workers.size());
+  return tasks.shots();
 }
 
 }  // namespace hrad

@@ -1,7 +1,7 @@
 // The paper's task manager (Algorithm 2): a shared queue of (emitter, receiver) transfers in
-// nearly sequential order. When fewer tasks are queued than there are workers, the surface
-// with the largest unshot power is chosen as the next emitter and all its transfers are
-// queued: no barrier between shooting iterations.
+// nearly sequential order. When fewer tasks are queued than there are workers, the
+// scheduler's policy chooses the next emitter and all its transfers are queued, in the
+// policy's order: no barrier between shooting iterations.
 #pragma once
 
 #include <atomic>
@@ -10,23 +10,14 @@
 #include <mutex>
 #include <vector>
 
+#include "variants/scheduler.h"
 #include "variants/shared_state.h"
 
 namespace hrad {
 
-struct Task {
-  int emitter = -1;
-  int receiver = -1;
-  int64_t shot = -1;
-};
-
 class TaskManager {
  public:
-  // A surface is not shot while one being shot holds more than 1 / kMinShare times its
-  // unshot power: it would go before that light reached it, and be shot again later.
-  static constexpr double kMinShare = 0.25;
-
-  TaskManager(SharedState& state, int workers);
+  TaskManager(SharedState& state, Scheduler& policy, int workers);
 
   // The next task for this worker; false once the run is over (converged, or the shot
   // budget is spent, and nothing is left in flight). Waiting counts as idle cycles.
@@ -39,6 +30,7 @@ class TaskManager {
   bool SelectEmitterLocked(Worker& w, std::unique_lock<InstrumentedMutex>& lock);
 
   SharedState& state_;
+  Scheduler& policy_;
   InstrumentedMutex lock_{LockClass::kTaskManager};
   std::condition_variable_any wake_;
   std::deque<Task> queue_;
@@ -50,5 +42,9 @@ class TaskManager {
   std::atomic<int64_t> shots_{0};  // written under lock_, read for progress without it
   bool stopping_ = false;
 };
+
+// The workers of a transfer-level run taking their tasks from one task manager whose
+// emitters and receiver order come from `policy`; returns the shots.
+int64_t RunTaskManager(TransferRun& run, Scheduler& policy);
 
 }  // namespace hrad

@@ -14,7 +14,7 @@
 
 namespace hrad {
 
-enum class ArenaKind { kThread, kGlobal, kSystem };
+enum class ArenaKind { kThread, kGlobal, kSystem, kMimalloc, kJemalloc };
 enum class QueueKind { kNaive, kOptimized };
 
 const char* ArenaName(ArenaKind kind);
@@ -28,6 +28,7 @@ struct VariantOptions {
   bool lures = true;      // transfer into a lure instead of waiting on a locked receiver
   ArenaKind arena = ArenaKind::kThread;
   QueueKind queue = QueueKind::kOptimized;
+  std::string scheduler = "paper";  // a name from SchedulerNames()
 
   std::string Validate() const;
 };
@@ -54,12 +55,20 @@ struct CopyStats {
   int64_t elements_pushed = 0;  // element blocks created in a copy by push
 };
 
+struct SchedulerStats {
+  // Threads the run's runtime says it has: oneTBB's max_concurrency inside its arena (tbb);
+  // the workers started, elsewhere. The per-worker task counts show who really ran.
+  int runtime_concurrency = 0;
+  int64_t deferred = 0;  // transfers held back until their receiver finished shooting (tbb)
+};
+
 struct VariantStats {
   SolveStats solve;                     // convergence, shots, summed counters, elements
   std::vector<WorkerCounters> workers;  // per worker: locks by class, idle and busy cycles
   MemoryStats memory;                   // element storage of the run's allocators
   LureStats lures;
   CopyStats copies;
+  SchedulerStats scheduler;
 };
 
 class Variant {
