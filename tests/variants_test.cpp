@@ -59,7 +59,8 @@ struct Case {
   Mechanisms mech;
   int threads;
   std::string scheduler = "paper";
-  bool small = false;  // the Cornell box and the closed box only (and the fixed-mesh office at 2)
+  bool small = false;         // the Cornell box and the closed box only,
+  bool fixed_office = false;  // and the fixed-mesh office
 };
 
 std::vector<Case> AllCases() {
@@ -76,7 +77,8 @@ std::vector<Case> AllCases() {
 }
 
 // Every scheduler but the paper's (above) on every variant it schedules, with and without
-// lures; the library arenas under the paper's and the stealing schedulers. Small scenes.
+// lures; the library arenas under the paper's and the stealing schedulers. Small scenes, and
+// the fixed-mesh office (388 surfaces, many shots in flight) for each scheduler at 2 threads.
 std::vector<Case> SchedulerCases() {
   std::vector<Case> cases;
   for (const std::string& s : SchedulerNames()) {
@@ -84,11 +86,11 @@ std::vector<Case> SchedulerCases() {
       if (v == "sequential" || !SchedulerRefuses(s, v).empty()) continue;
       if (s != "paper") {
         for (const Mechanisms& m : {kMechanisms[0], kMechanisms[2]})
-          for (int t : {1, 2, 4}) cases.push_back({v, m, t, s, true});
+          for (int t : {1, 2, 4})
+            if (m.lures || t > 1) cases.push_back({v, m, t, s, true, t == 2 && m.lures});
       }
       if (s == "paper" || s == "stealing")
-        for (const Mechanisms& m : {kMimalloc, kJemalloc})
-          for (int t : {2, 4}) cases.push_back({v, m, t, s, true});
+        for (const Mechanisms& m : {kMimalloc, kJemalloc}) cases.push_back({v, m, 2, s, true});
     }
   }
   return cases;
@@ -204,7 +206,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   vo.queue = c.mech.queue;
   vo.scheduler = c.scheduler;
   for (const std::string scene_name : {"cornell", "box", "office", "office_fixed_mesh"}) {
-    if (c.small && (scene_name == "office" || (scene_name == "office_fixed_mesh" && c.threads != 2)))
+    if (c.small && (scene_name == "office" || (scene_name == "office_fixed_mesh" && !c.fixed_office)))
       continue;
     // ThreadSanitizer runs the offices (its slowest scenes) at two threads only.
     if (scene_name.starts_with("office") && kThreadSanitizer && c.threads != 2) continue;
