@@ -22,4 +22,6 @@ add_library(hrad_solver STATIC
   transfer_visibility.cpp
   visibility.cpp
 )
-target_link_libraries(hrad_solver PUBLIC hrad_scenes embree Threads::Threads)
+# oneTBB: Embree's tasking; the scene build runs in a one-thread arena (visibility.cpp).
+find_package(TBB REQUIRED)
+target_link_libraries(hrad_solver PUBLIC hrad_scenes embree TBB::tbb Threads::Threads)

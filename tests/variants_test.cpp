@@ -1,9 +1,11 @@
 // One test body for every registered variant and every mechanism setting, at 1, 2, 4 and 8
 // threads (oversubscribed on small machines): the per-surface radiosity agrees with the
 // sequential answer, closed scenes keep their energy, and no run deadlocks (a watchdog
-// fails the test instead of hanging).
+// fails the test instead of hanging). The same body runs every other scheduler and the
+// library arenas (mimalloc, jemalloc) on the small scenes ("Schedulers/...").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,10 +50,17 @@ const Mechanisms kMechanisms[] = {
     {"full_copy_no_lures", false, false},
 };
 
+// Beside the schedulers: the library arenas.
+const Mechanisms kMimalloc = {"mimalloc_arena", true, true, ArenaKind::kMimalloc};
+const Mechanisms kJemalloc = {"jemalloc_arena", true, true, ArenaKind::kJemalloc};
+
 struct Case {
   std::string variant;
   Mechanisms mech;
   int threads;
+  std::string scheduler = "paper";
+  bool small = false;         // the Cornell box and the closed box only,
+  bool fixed_office = false;  // and the fixed-mesh office
 };
 
 std::vector<Case> AllCases() {
@@ -64,9 +73,35 @@ std::vector<Case> AllCases() {
     // The default mechanisms at 1, 2, 4 and 8 threads; each other setting at 2 and at 8
     // (oversubscribed here: where locks, lures and queues are contended most). That keeps
     // every variant's process within about two minutes on two cores.
-    for (const Mechanisms& m : kMechanisms)
+    // The element variant copies no emitter and locks no receiver across transfers: of the
+    // mechanisms it uses only the arena (variants/element_level.cpp), so it runs the settings
+    // that differ in the arena alone.
+    for (const Mechanisms& m : kMechanisms) {
+      if (v == "element" && (!m.lazy_copy || !m.lures || m.queue != QueueKind::kOptimized))
+        continue;
       for (int t : {1, 2, 4, 8})
         if (&m == &kMechanisms[0] || t == 2 || t == 8) cases.push_back({v, m, t});
+    }
+  }
+  return cases;
+}
+
+// Every scheduler but the paper's (above) on every variant it schedules, with and without
+// lures; the library arenas under the paper's and the stealing schedulers. Small scenes, and
+// the fixed-mesh office (388 surfaces, many shots in flight) for each scheduler at 2 threads.
+std::vector<Case> SchedulerCases() {
+  std::vector<Case> cases;
+  for (const std::string& s : SchedulerNames()) {
+    for (const std::string& v : VariantRegistry::Names()) {
+      if (v == "sequential" || !SchedulerRefuses(s, v).empty()) continue;
+      if (s != "paper") {
+        for (const Mechanisms& m : {kMechanisms[0], kMechanisms[2]})
+          for (int t : {1, 2, 4})
+            if (m.lures || t > 1) cases.push_back({v, m, t, s, true, t == 2 && m.lures});
+      }
+      if (s == "paper" || s == "stealing")
+        for (const Mechanisms& m : {kMimalloc, kJemalloc}) cases.push_back({v, m, 2, s, true});
+    }
   }
   return cases;
 }
@@ -90,7 +125,8 @@ Outcome RunWithWatchdog(Scene scene, const SolveOptions& so, const std::string& 
     out.energy = core.Energy();
     return out;
   });
-  const auto limit = std::chrono::seconds(kThreadSanitizer ? 600 : 120);
+  // Generous: a shared 2-core VM under load ran a 13 s CPU solve in 68 s of wall time.
+  const auto limit = std::chrono::seconds(kThreadSanitizer ? 900 : 400);
   if (future.wait_for(limit) != std::future_status::ready) {
     std::fprintf(stderr, "watchdog: %s did not finish in %lld s: deadlock or livelock\n",
                  label.c_str(), static_cast<long long>(limit.count()));
@@ -179,7 +215,10 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   vo.lures = c.mech.lures;
   vo.arena = c.mech.arena;
   vo.queue = c.mech.queue;
+  vo.scheduler = c.scheduler;
   for (const std::string scene_name : {"cornell", "box", "office", "office_fixed_mesh"}) {
+    if (c.small && (scene_name == "office" || (scene_name == "office_fixed_mesh" && !c.fixed_office)))
+      continue;
     // ThreadSanitizer runs the offices (its slowest scenes) at two threads only.
     if (scene_name.starts_with("office") && kThreadSanitizer && c.threads != 2) continue;
     // The fixed mesh (the slowest scene, at convergence 0.99999) checks the default
@@ -190,7 +229,8 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
     const Scene scene = SceneNamed(scene_name);
     const SolveOptions so = OptionsFor(scene_name);
     const Outcome& ref = Reference(scene_name);
-    const Outcome got = RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.mech.name);
+    const Outcome got =
+        RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.scheduler + "/" + c.mech.name);
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
     if (scene_name == "office") {
@@ -229,6 +269,86 @@ INSTANTIATE_TEST_SUITE_P(All, EveryVariant, ::testing::ValuesIn(AllCases()),
                            return param_info.param.variant + "_" + param_info.param.mech.name +
                                   "_" + std::to_string(param_info.param.threads);
                          });
+
+INSTANTIATE_TEST_SUITE_P(Schedulers, EveryVariant, ::testing::ValuesIn(SchedulerCases()),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           return param_info.param.variant + "_" + param_info.param.scheduler +
+                                  "_" + param_info.param.mech.name + "_" +
+                                  std::to_string(param_info.param.threads);
+                         });
+
+// Unsupported combinations are refused by name, before and at the solve.
+TEST(SchedulerRegistry, NamesAndRefusals) {
+  const std::vector<std::string> names = SchedulerNames();
+  for (const char* s : {"paper", "stealing", "tbb", "locality"})
+    EXPECT_NE(std::find(names.begin(), names.end(), s), names.end()) << s;
+  for (const std::string& v : VariantRegistry::Names()) EXPECT_EQ(SchedulerRefuses("paper", v), "");
+  EXPECT_EQ(SchedulerRefuses("stealing", "transfer"), "");
+  EXPECT_EQ(SchedulerRefuses("tbb", "transfer"), "");
+  EXPECT_EQ(SchedulerRefuses("locality", "emitter"), "");
+  EXPECT_NE(SchedulerRefuses("tbb", "emitter").find("it schedules: transfer"), std::string::npos);
+  EXPECT_NE(SchedulerRefuses("stealing", "sequential"), "");
+  EXPECT_NE(SchedulerRefuses("fifo", "transfer").find("no scheduler 'fifo'"), std::string::npos);
+  VariantOptions vo;
+  vo.scheduler = "fifo";
+  EXPECT_NE(vo.Validate(), "");
+  vo.scheduler = "tbb";
+  Solver core(MakeBuiltinScene("parallel-plates"), SolveOptions{});
+  Probe probe;
+  EXPECT_THROW(VariantRegistry::Create("emitter")->Solve(core, vo, probe), std::invalid_argument);
+}
+
+// Each scheduler reports its locks, its workers' tasks and their idle time.
+TEST(Schedulers, ReportLocksTasksAndIdleTime) {
+  SolveOptions so;
+  so.epsilon = 1e-3;
+  auto lock = [](const Outcome& o, LockClass c) {
+    uint64_t n = 0;
+    for (const WorkerCounters& w : o.stats.workers) n += w.locks[static_cast<int>(c)].acquisitions;
+    return n;
+  };
+  for (const std::string& s : SchedulerNames()) {
+    VariantOptions vo;
+    vo.threads = 2;
+    vo.scheduler = s;
+    const Outcome o = RunWithWatchdog(MakeBuiltinScene("cornell"), so, "transfer", vo, s);
+    ASSERT_EQ(o.stats.workers.size(), 2u) << s;
+    EXPECT_EQ(o.stats.scheduler.runtime_concurrency, 2) << s;  // oneTBB's own count for tbb
+    uint64_t tasks = 0;
+    for (const WorkerCounters& w : o.stats.workers) {
+      tasks += w.tasks;
+      EXPECT_LE(w.idle_task_cycles, w.stop_cycles - w.start_cycles) << s;
+      EXPECT_LE(w.busy_cycles, w.stop_cycles - w.start_cycles) << s;
+    }
+    EXPECT_GT(tasks, 0u) << s;
+    EXPECT_GT(lock(o, LockClass::kReceiver), 0u) << s;
+    if (s == "paper" || s == "locality") {
+      EXPECT_GT(lock(o, LockClass::kTaskManager), 0u) << s;
+    }
+    if (s == "stealing") {
+      EXPECT_GT(lock(o, LockClass::kTaskDeque), 0u);
+    }
+    if (s == "stealing" || s == "tbb") {
+      EXPECT_GT(lock(o, LockClass::kEmitterSelection), 0u) << s;
+      EXPECT_EQ(lock(o, LockClass::kTaskManager), 0u) << s;
+    }
+  }
+}
+
+// The library arenas say what they hold from the system.
+TEST(Mechanisms, LibraryArenasReportReservedBytes) {
+  SolveOptions so;
+  so.epsilon = 1e-3;
+  for (ArenaKind a : {ArenaKind::kMimalloc, ArenaKind::kJemalloc}) {
+    VariantOptions vo;
+    vo.threads = 2;
+    vo.arena = a;
+    const Outcome o = RunWithWatchdog(MakeBuiltinScene("cornell"), so, "transfer", vo, ArenaName(a));
+    EXPECT_TRUE(o.stats.memory.reserved_known) << ArenaName(a);
+    EXPECT_GT(o.stats.memory.bytes_in_use, 0) << ArenaName(a);
+    EXPECT_LE(o.stats.memory.bytes_in_use, o.stats.memory.bytes_reserved) << ArenaName(a);
+  }
+}
 
 // Mechanisms report what they did.
 TEST(Mechanisms, AreReportedWhereTheyAct) {
