@@ -1,15 +1,26 @@
 # The `hrad` executable and its probes; the Google Benchmark suites.
 add_library(hrad_bench STATIC
+  answer_deviation.cpp
+  cachegrind.cpp
+  child_process.cpp
   harness_probe.cpp
+  machine_load.cpp
   mesh_export.cpp
   output_file.cpp
   papi_counters.cpp
   result_json.cpp
+  sweep_command.cpp
+  sweep_config.cpp
+  sweep_plan.cpp
+  sweep_progress.cpp
+  sweep_runner.cpp
+  sweep_store.cpp
+  sweep_summary.cpp
   topology.cpp
 )
 # The variants (an OBJECT library) are linked into each executable directly, so every
 # registrar object is kept.
-target_link_libraries(hrad_bench PUBLIC hrad_solver nlohmann_json::nlohmann_json
+target_link_libraries(hrad_bench PUBLIC hrad_solver nlohmann_json::nlohmann_json CLI11::CLI11
                       PkgConfig::HWLOC PkgConfig::PAPI)
 target_include_directories(hrad_bench SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_compile_definitions(hrad_bench PUBLIC HRAD_VERSION="${PROJECT_VERSION}")

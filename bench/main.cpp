@@ -17,6 +17,7 @@
 #include "bench/output_file.h"
 #include "bench/papi_counters.h"
 #include "bench/result_json.h"
+#include "bench/sweep_command.h"
 #include "variants/registry.h"
 #include "scenes/builtin.h"
 #include "scenes/load.h"
@@ -266,6 +267,8 @@ int Main(int argc, char** argv) {
   cmd_solve->add_flag("-q,--quiet", solve.quiet, "No progress or summary on stderr");
 
   app.add_subcommand("scenes", "List the built-in scenes and their parameters");
+  SweepArgs sweep;
+  CLI::App* cmd_sweep = AddSweepCommand(app, &sweep);
 
   try {
     app.parse(argc, argv);
@@ -282,6 +285,7 @@ int Main(int argc, char** argv) {
   try {
     solve.options.cull = !no_cull;
     if (cmd_solve->parsed()) return RunSolve(solve);
+    if (cmd_sweep->parsed()) return RunSweepCommand(sweep);
     return RunScenes();
   } catch (const SceneError& e) {
     std::fprintf(stderr, "hrad: error: %s\n", e.what());

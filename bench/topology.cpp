@@ -25,7 +25,32 @@ int64_t CacheBytes(hwloc_topology_t topo, hwloc_obj_type_t type) {
   return obj && obj->attr ? static_cast<int64_t>(obj->attr->cache.size) : 0;
 }
 
+CacheGeometry Geometry(hwloc_topology_t topo, hwloc_obj_type_t type) {
+  CacheGeometry g;
+  hwloc_obj_t obj = hwloc_get_obj_by_type(topo, type, 0);
+  if (!obj || !obj->attr) return g;
+  g.size_bytes = static_cast<int64_t>(obj->attr->cache.size);
+  g.associativity = obj->attr->cache.associativity;
+  g.line_bytes = static_cast<int>(obj->attr->cache.linesize);
+  return g;
+}
+
 }  // namespace
+
+HostCaches HostCacheGeometry() {
+  HostCaches c;
+  hwloc_topology_t topo;
+  if (hwloc_topology_init(&topo) != 0) return c;
+  hwloc_topology_set_icache_types_filter(topo, HWLOC_TYPE_FILTER_KEEP_ALL);
+  if (hwloc_topology_load(topo) == 0) {
+    c.l1i = Geometry(topo, HWLOC_OBJ_L1ICACHE);
+    c.l1d = Geometry(topo, HWLOC_OBJ_L1CACHE);
+    c.last_level = Geometry(topo, HWLOC_OBJ_L3CACHE);
+    if (c.last_level.size_bytes == 0) c.last_level = Geometry(topo, HWLOC_OBJ_L2CACHE);
+  }
+  hwloc_topology_destroy(topo);
+  return c;
+}
 
 nlohmann::json TopologyJson() {
   hwloc_topology_t topo;

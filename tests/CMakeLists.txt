@@ -2,12 +2,15 @@
 include(GoogleTest)
 
 # hrad_add_test(name lib... [LABELS label...]): every test is labelled `unit`; the parallel
-# ones also `parallel` (the ThreadSanitizer run selects them: ctest --preset tsan).
+# ones also `parallel` (the ThreadSanitizer run selects them: ctest --preset tsan). CTest
+# names are prefixed with the executable ("sweep_cli_test.SweepRun.…"), so that
+# `ctest -R sweep` selects a concern's tests.
 function(hrad_add_test name)
   cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARG_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${name}."
+                       PROPERTIES LABELS "unit;${ARG_LABELS}")
 endfunction()
 
 # scenes/
@@ -49,3 +52,12 @@ hrad_add_test(harness_probe_test hrad_bench)
 hrad_add_test(cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(cli_test hrad)
+
+# bench/: the sweep (plan, summary arithmetic, the command end to end) and its figures.
+hrad_add_test(sweep_plan_test hrad_bench hrad_variants)
+hrad_add_test(sweep_summary_test hrad_bench hrad_variants)
+hrad_add_test(sweep_cli_test nlohmann_json::nlohmann_json)
+target_compile_definitions(sweep_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
+add_dependencies(sweep_cli_test hrad)
+hrad_add_test(figures_test nlohmann_json::nlohmann_json)
+target_compile_definitions(figures_test PRIVATE HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -119,8 +119,10 @@ TEST_P(CliBadInput, ExitsTwoWithAMessageAndNoOutput) {
   EXPECT_NE(r.output.find(GetParam().expect), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(std::string(GetParam().name) + ".json:"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
-  for (const auto& f : fs::directory_iterator(Dir()))  // no temporary left behind either
-    EXPECT_EQ(f.path().string().find("hrad-tmp"), std::string::npos) << f.path();
+  // No temporary of this output left behind either (others' may exist: CTest runs the
+  // cases as parallel processes in one folder).
+  for (const auto& f : fs::directory_iterator(Dir()))
+    EXPECT_NE(f.path().string().rfind(out.string() + ".hrad-tmp", 0), 0u) << f.path();
 }
 
 std::string WithSurface(const std::string& surface, const std::string& materials =

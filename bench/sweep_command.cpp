@@ -1,0 +1,88 @@
+// The sweep subcommand.
+#include "bench/sweep_command.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "bench/child_process.h"
+#include "bench/sweep_config.h"
+#include "bench/sweep_plan.h"
+#include "bench/sweep_runner.h"
+#include "bench/sweep_store.h"
+
+namespace hrad {
+namespace {
+
+int DryRun(const SweepPlan& plan, const nlohmann::json& plan_json, const SweepArgs& args) {
+  const std::optional<nlohmann::json> old = ReadPlan(args.out);
+  if (old && old->value("config_hash", "") != plan_json["config_hash"])
+    std::printf("note: %s holds a sweep of another config; running needs --force\n",
+                args.out.c_str());
+  const std::map<std::string, nlohmann::json> runs = ReadRuns(args.out);
+  int todo = 0;
+  for (const PlannedRun& r : plan.runs) {
+    const auto it = runs.find(r.id);
+    const RunState state = it == runs.end() ? RunState::kMissing : StateOfRun(it->second);
+    const bool run = state == RunState::kMissing || (state == RunState::kFailed && args.retry_failed);
+    todo += run;
+    std::string cmd = "hrad";
+    for (const std::string& a : plan.settings[r.setting].SolveArgs()) cmd += " " + a;
+    std::printf("%-8s %s%s\n    %s\n",
+                state == RunState::kDone ? "done" : state == RunState::kFailed ? "failed" : "to-run",
+                r.id.c_str(), r.cachegrind ? " (under cachegrind)" : "", cmd.c_str());
+  }
+  std::printf("%zu configurations, %zu runs, %d to run\n", plan.settings.size(), plan.runs.size(),
+              todo);
+  return 0;
+}
+
+}  // namespace
+
+CLI::App* AddSweepCommand(CLI::App& app, SweepArgs* args) {
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Run a matrix of solves (scenes x variants x mechanisms x threads x repetitions)");
+  cmd->add_option("config", args->config, "Sweep config (JSON; README \"Sweeps\")")->required();
+  cmd->add_option("--out", args->out, "Sweep directory: plan.json, runs/, summary.json")
+      ->required();
+  cmd->add_flag("--retry-failed", args->retry_failed, "Run the failed runs again on resume");
+  cmd->add_flag("--force", args->force,
+                "Use a directory holding another config's sweep (runs that still match are kept)");
+  cmd->add_flag("--dry-run", args->dry_run, "List the runs and their state; write nothing");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  return cmd;
+}
+
+int RunSweepCommand(const SweepArgs& args) {
+  try {
+    const int nproc = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+    const SweepConfig config = LoadSweepConfig(args.config, nproc > 0 ? nproc : 1);
+    const SweepPlan plan = ExpandPlan(config);
+    const nlohmann::json plan_json = PlanJson(config, plan);
+    if (args.dry_run) return DryRun(plan, plan_json, args);
+    SweepStore store = SweepStore::Open(args.out, plan_json, args.force);
+    SweepRunOptions options;
+    options.retry_failed = args.retry_failed;
+    options.quiet = args.quiet;
+    options.hrad = SelfExecutable();
+    const SweepOutcome o = RunSweep(plan, store, options);
+    if (!args.quiet) {
+      std::fprintf(stderr,
+                   "sweep: %d runs done now (%d failed, %d skipped) in %.1f s, children %.1f s: "
+                   "the sweep's own share %.2f %%; %s/summary.json\n",
+                   o.ran, o.failed, o.skipped, o.wall_seconds, o.child_wall_seconds,
+                   o.wall_seconds > 0 ? 100 * (o.wall_seconds - o.child_wall_seconds) / o.wall_seconds
+                                      : 0.0,
+                   args.out.c_str());
+    }
+    return o.interrupted ? 130 : 0;
+  } catch (const SweepConfigError& e) {
+    std::fprintf(stderr, "hrad: error: %s\n", e.what());
+    return 2;
+  } catch (const SweepStoreError& e) {
+    std::fprintf(stderr, "hrad: error: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace hrad

@@ -1,0 +1,205 @@
+// The sweep loop: resume, run, record, summarize.
+#include "bench/sweep_runner.h"
+
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bench/cachegrind.h"
+#include "bench/child_process.h"
+#include "bench/machine_load.h"
+#include "bench/sweep_progress.h"
+#include "bench/sweep_summary.h"
+
+namespace hrad {
+namespace {
+
+using nlohmann::json;
+
+std::atomic<bool> g_stop{false};
+
+void OnStopSignal(int) { g_stop.store(true); }
+
+// SIGINT and SIGTERM stop the sweep between (or inside) runs; restored on scope exit.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = OnStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string Quoted(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const std::string& a : argv) {
+    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\$`") == std::string::npos;
+    out += (out.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
+  }
+  return out;
+}
+
+std::optional<json> ReadResult(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream s;
+  s << in.rdbuf();
+  try {
+    return json::parse(s.str());
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+json SweepOutcome::ToJson() const {
+  const double overhead = wall_seconds - child_wall_seconds;
+  return {{"ran", ran},
+          {"ok", ok},
+          {"failed", failed},
+          {"skipped", skipped},
+          {"interrupted", interrupted},
+          {"wall_seconds", wall_seconds},
+          {"child_wall_seconds", child_wall_seconds},
+          {"overhead_seconds", overhead},
+          {"overhead_share", wall_seconds > 0 ? overhead / wall_seconds : 0.0}};
+}
+
+SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SweepOutcome outcome;
+  json notes = json::array();
+  std::vector<int> pending;
+  for (size_t i = 0; i < plan.runs.size(); ++i) {
+    const RunState state = store.StateOf(plan.runs[i].id);
+    if (state == RunState::kDone || (state == RunState::kFailed && !options.retry_failed)) continue;
+    pending.push_back(int(i));
+  }
+  SweepProgress progress(plan, pending, options.quiet);
+  for (const std::string& n : store.notes()) progress.Note("sweep: " + n);
+  const int kept = int(plan.runs.size() - pending.size());
+  if (kept > 0)
+    progress.Note("sweep: " + std::to_string(kept) + " of " + std::to_string(plan.runs.size()) +
+                  " runs already in " + store.dir() + " (failed ones are redone with --retry-failed)");
+  std::optional<CachegrindSetup> cachegrind;
+  StopSignals signals;
+  for (int index : pending) {
+    if (g_stop.load()) break;
+    const PlannedRun& planned = plan.runs[index];
+    const SweepSetting& s = plan.settings[planned.setting];
+    if (planned.cachegrind) {
+      if (!cachegrind) cachegrind = FindCachegrind();
+      if (!cachegrind->available) {
+        const std::string note = "cachegrind runs skipped: " + cachegrind->why;
+        if (notes.empty() || notes.back() != note) {
+          notes.push_back(note);
+          progress.Note("sweep: " + note);
+        }
+        ++outcome.skipped;
+        progress.Finish(index, true, 0, "skipped");
+        continue;
+      }
+    }
+    const std::string result_path = store.ScratchPath(planned.id, "json");
+    std::vector<std::string> solve = {options.hrad};
+    for (const std::string& a : s.SolveArgs()) solve.push_back(a);
+    solve.insert(solve.end(), {"--json", result_path, "-q"});
+    const std::string cg_out = store.ScratchPath(planned.id, "cachegrind.out");
+    const std::vector<std::string> argv =
+        planned.cachegrind ? CachegrindCommand(*cachegrind, cg_out, solve) : solve;
+    const double limit = planned.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds;
+
+    progress.Start(index);
+    const std::string started = UtcNow();
+    const MachineSample before = SampleMachine();
+    const ChildResult child = RunChild(argv, limit, &g_stop, [&] { progress.Tick(); });
+    const MachineSample after = SampleMachine();
+    if (child.interrupted) {
+      store.ClearScratch(planned.id);
+      outcome.interrupted = true;
+      progress.Note("sweep: interrupted; " + planned.id + " not recorded (rerun to resume)");
+      break;
+    }
+    ++outcome.ran;
+    outcome.child_wall_seconds += child.wall_seconds;
+    const MachineLoad load = LoadBetween(before, after, child.cpu_seconds, child.wall_seconds);
+
+    std::string reason = child.ok() ? "" : child.Reason();
+    json run = json::object();
+    if (child.ok()) {
+      if (std::optional<json> result = ReadResult(result_path)) run = std::move(*result);
+      else reason = "exit status 0 but no readable result JSON";
+    }
+    if (reason.empty() && planned.cachegrind) {
+      std::string why;
+      if (std::optional<json> cg = ParseCachegrindOut(cg_out, &why)) {
+        (*cg)["caches"] = cachegrind->caches;
+        run["cachegrind"] = *cg;
+      } else {
+        reason = why;
+      }
+    }
+    const bool ok = reason.empty();
+    json sweep = {{"id", planned.id},
+                  {"setting", s.id},
+                  {"repetition", planned.repetition},
+                  {"cachegrind", planned.cachegrind},
+                  {"status", ok ? "ok" : "failed"},
+                  {"command", Quoted(argv)},
+                  {"started_at", started},
+                  {"process_wall_seconds", child.wall_seconds},
+                  {"child_cpu_seconds", child.cpu_seconds},
+                  {"time_limit_seconds", limit},
+                  {"load", load.ToJson()}};
+    if (!ok) {
+      sweep["reason"] = reason;
+      sweep["exit_code"] = child.exit_code;
+      sweep["signal"] = child.signal;
+      sweep["timed_out"] = child.timed_out;
+      sweep["stderr_tail"] = child.stderr_tail;
+    }
+    run["sweep"] = sweep;
+    store.WriteRun(planned.id, run);
+    store.ClearScratch(planned.id);
+    ok ? ++outcome.ok : ++outcome.failed;
+    std::string what = ok ? "ok" : "FAILED (" + reason + ")";
+    if (ok && load.under_load) what += ", under load";
+    progress.Finish(index, ok, child.wall_seconds, what);
+  }
+  progress.Done();
+  if (g_stop.load()) outcome.interrupted = true;
+  json summary = SummarizeSweep(plan, ReadRuns(store.dir()));
+  summary["notes"] = notes;
+  outcome.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary["this_invocation"] = outcome.ToJson();
+  store.WriteSummary(summary);
+  return outcome;
+}
+
+}  // namespace hrad
