@@ -326,7 +326,7 @@ def cache(measured, out, wrote):
     any_sim = any(r[3] for r in rows)
     ax.set_title("Data-cache hit rates" +
                  (" (hatched: simulated by cachegrind)" if any_sim else " (PAPI)"))
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="lower right")
     save(fig, out, "cache", wrote)
 
 

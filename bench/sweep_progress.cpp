@@ -33,6 +33,8 @@ double SweepProgress::EtaSeconds() const {
   for (int r : pending_) {
     const int s = plan_.runs[r].setting;
     double t = count_by_setting_[s] ? sum_by_setting_[s] / count_by_setting_[s] : mean_all;
+    if (plan_.runs[r].cachegrind)  // valgrind: measured once one has finished, else a guess
+      t = cachegrind_count_ ? cachegrind_sum_ / cachegrind_count_ : kCachegrindSlowdown * t;
     if (r == current_)  // the one running now: what is left of it
       t = std::max(0.0, t - std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                                            current_start_).count());
@@ -56,6 +58,10 @@ void SweepProgress::Tick() {
 
 void SweepProgress::Finish(int run, bool ok, double seconds, const std::string& what) {
   const PlannedRun& p = plan_.runs[run];
+  if (ok && p.cachegrind) {
+    cachegrind_sum_ += seconds;
+    ++cachegrind_count_;
+  }
   if (ok && !p.cachegrind) {  // cachegrind runs are ~50x slower: not an estimate for others
     sum_by_setting_[p.setting] += seconds;
     ++count_by_setting_[p.setting];

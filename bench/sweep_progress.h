@@ -1,6 +1,7 @@
 // The sweep's progress on stderr: a bar with the ETA on a terminal (redrawn in place), one
 // line per run otherwise, nothing with -q. The ETA sums, over the runs still to go, the
-// mean time of their configuration's finished runs (else of every finished run).
+// mean time of their configuration's finished runs (else of every finished run); runs
+// under cachegrind, the mean of finished ones, else 40 times that.
 #pragma once
 
 #include <chrono>
@@ -40,8 +41,9 @@ class SweepProgress {
   std::chrono::steady_clock::time_point current_start_, last_draw_;
   std::vector<double> sum_by_setting_;
   std::vector<int> count_by_setting_;
-  double sum_all_ = 0;
-  int count_all_ = 0;
+  double sum_all_ = 0, cachegrind_sum_ = 0;
+  int count_all_ = 0, cachegrind_count_ = 0;
+  static constexpr double kCachegrindSlowdown = 40;
   bool drawn_ = false;
 };
 
