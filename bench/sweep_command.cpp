@@ -66,7 +66,10 @@ int RunSweepCommand(const SweepArgs& args) {
     options.quiet = args.quiet;
     options.hrad = SelfExecutable();
     const SweepOutcome o = RunSweep(plan, store, options);
-    if (!args.quiet) {
+    if (!args.quiet && o.interrupted) {
+      std::fprintf(stderr, "sweep: interrupted after %d runs (%d failed); the same command resumes\n",
+                   o.ran, o.failed);
+    } else if (!args.quiet) {
       std::fprintf(stderr,
                    "sweep: %d runs done now (%d failed, %d skipped) in %.1f s, children %.1f s: "
                    "the sweep's own share %.2f %%; %s/summary.json\n",

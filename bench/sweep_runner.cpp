@@ -194,7 +194,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
   progress.Done();
   if (g_stop.load()) outcome.interrupted = true;
   json summary = SummarizeSweep(plan, ReadRuns(store.dir()));
-  summary["notes"] = notes;
+  for (const json& n : notes) summary["notes"].push_back(n);
   outcome.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary["this_invocation"] = outcome.ToJson();

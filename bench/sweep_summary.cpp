@@ -291,7 +291,13 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
     c["answer_deviation"] = seq >= 0 ? Deviation(g, groups[seq]) : json(nullptr);
     configurations.push_back(c);
   }
+  json notes = json::array();
+  if (under_load > 0)
+    notes.push_back(std::to_string(under_load) + " of " + std::to_string(ok) +
+                    " runs were taken under load (other processes above 10 % of a core): "
+                    "compare medians, rerun on a quiet machine before publishing");
   return {{"hrad_version", HRAD_VERSION},
+          {"notes", notes},
           {"runs", {{"planned", planned}, {"ok", ok}, {"failed", failed},
                     {"missing", planned - ok - failed < 0 ? 0 : planned - ok - failed},
                     {"under_load", under_load}}},

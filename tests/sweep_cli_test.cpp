@@ -232,3 +232,22 @@ TEST_F(SweepRun, ChangedConfigRefusedUnlessForced) {
 }
 
 }  // namespace
+
+TEST(SweepCli, InterruptKillsTheChildAndRecordsNothing) {
+  const std::string config = Write("hang.json", R"({"scenes": ["office-floor"],
+      "solve": {"order": 3, "epsilon": 1e-9}, "variants": ["transfer"], "threads": 2})");
+  const fs::path out = Dir() / "out-hang";
+  fs::remove_all(out);
+  const std::string sh = "sh -c '" + std::string(HRAD_BINARY) + " sweep " + config + " --out " +
+                         out.string() + " -q & p=$!; sleep 1.5; kill -TERM $p; wait $p; echo rc=$?; " +
+                         "sleep 0.3; pgrep -f [o]ut-hang/tmp || echo no-child'";  // [o]: not sh itself
+  FILE* pipe = popen(sh.c_str(), "r");
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+  pclose(pipe);
+  EXPECT_NE(output.find("rc=130"), std::string::npos) << output;
+  EXPECT_NE(output.find("no-child"), std::string::npos) << output;
+  EXPECT_TRUE(fs::is_empty(out / "runs"));
+  EXPECT_TRUE(fs::is_empty(out / "tmp"));
+}
