@@ -39,7 +39,8 @@ std::optional<AnswerDeviation> CompareAnswers(const nlohmann::json& reference,
   }
   std::array<double, 3> total{}, weighted{};
   for (const auto& s : ref_s)
-    for (int c = 0; c < 3; ++c) total[c] += s["area"].get<double>() * s["radiosity"][c].get<double>();
+    for (int c = 0; c < 3; ++c)
+      total[c] += s["area"].get<double>() * s["radiosity"][c].get<double>();
   AnswerDeviation d;
   for (const auto& s : ref_s) {
     const auto it = by_name.find(s.value("name", ""));
@@ -63,7 +64,8 @@ std::optional<AnswerDeviation> CompareAnswers(const nlohmann::json& reference,
     }
   }
   for (int c = 0; c < 3; ++c)
-    if (total[c] > 0) d.power_weighted_mean = std::max(d.power_weighted_mean, weighted[c] / total[c]);
+    if (total[c] > 0)
+      d.power_weighted_mean = std::max(d.power_weighted_mean, weighted[c] / total[c]);
   return d;
 }
 

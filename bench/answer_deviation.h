@@ -2,19 +2,18 @@
 // analysis/compare_surfaces.py computes it.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 namespace hrad {
 
 struct AnswerDeviation {
-  int channels = 0;             // surface channels with radiosity in the reference
-  int beyond_tolerance = 0;     // of those, off by more than the tolerance
-  double worst = 0;             // largest |B - B_ref| / B_ref over those channels
+  int channels = 0;                     // surface channels with radiosity in the reference
+  int beyond_tolerance = 0;             // of those, off by more than the tolerance
+  double worst = 0;                     // largest |B - B_ref| / B_ref over those channels
   double worst_at_1_percent_power = 0;  // the same over surfaces with >= 1 % of the power
-  double power_weighted_mean = 0;  // sum A |B - B_ref| / sum A B_ref, the worst channel
+  double power_weighted_mean = 0;       // sum A |B - B_ref| / sum A B_ref, the worst channel
 
   nlohmann::json ToJson() const;
 };

@@ -61,7 +61,8 @@ CachegrindSetup FindCachegrind() {
   return s;
 }
 
-std::vector<std::string> CachegrindCommand(const CachegrindSetup& setup, const std::string& out_file,
+std::vector<std::string> CachegrindCommand(const CachegrindSetup& setup,
+                                           const std::string& out_file,
                                            const std::vector<std::string>& program) {
   std::vector<std::string> cmd = {setup.valgrind, "--tool=cachegrind", "--cache-sim=yes",
                                   "--cachegrind-out-file=" + out_file};
@@ -99,12 +100,10 @@ std::optional<nlohmann::json> ParseCachegrindOut(const std::string& path, std::s
     }
   const double data = n["Dr"] + n["Dw"], d1_miss = n["D1mr"] + n["D1mw"];
   const double ll_miss = n["DLmr"] + n["DLmw"];
-  nlohmann::json j = {{"simulated", true},
-                      {"tool", "valgrind --tool=cachegrind --cache-sim=yes"},
-                      {"data_accesses", data},
-                      {"d1_misses", d1_miss},
-                      {"ll_data_misses", ll_miss},
-                      {"instructions", n["Ir"]}};
+  nlohmann::json j = {
+      {"simulated", true},         {"tool", "valgrind --tool=cachegrind --cache-sim=yes"},
+      {"data_accesses", data},     {"d1_misses", d1_miss},
+      {"ll_data_misses", ll_miss}, {"instructions", n["Ir"]}};
   j["d1_hit_rate"] = data > 0 ? 1 - d1_miss / data : 0.0;
   j["ll_hit_rate"] = d1_miss > 0 ? 1 - ll_miss / d1_miss : 1.0;  // of what reached LL
   j["l1_or_ll_hit_rate"] = data > 0 ? 1 - ll_miss / data : 0.0;

@@ -16,8 +16,8 @@ struct ChildResult {
   bool timed_out = false;    // killed at the time limit
   bool interrupted = false;  // killed because `stop` was set
   double wall_seconds = 0;
-  double cpu_seconds = 0;    // user + system of the child and its threads
-  std::string stderr_tail;   // the last few KB
+  double cpu_seconds = 0;   // user + system of the child and its threads
+  std::string stderr_tail;  // the last few KB
   std::string error;
 
   bool ok() const { return started && exit_code == 0 && !timed_out && !interrupted; }

@@ -29,8 +29,8 @@ MachineSample SampleMachine() {
   if (!(load >> s.load_average)) s.available = false;
   rusage self{};
   getrusage(RUSAGE_SELF, &self);
-  s.self_cpu_seconds = self.ru_utime.tv_sec + self.ru_utime.tv_usec * 1e-6 +
-                       self.ru_stime.tv_sec + self.ru_stime.tv_usec * 1e-6;
+  s.self_cpu_seconds = self.ru_utime.tv_sec + self.ru_utime.tv_usec * 1e-6 + self.ru_stime.tv_sec +
+                       self.ru_stime.tv_usec * 1e-6;
   return s;
 }
 

@@ -8,9 +8,9 @@ namespace hrad {
 
 struct MachineSample {
   bool available = false;
-  double busy_seconds = 0;   // summed over CPUs: user, nice, system, irq, softirq, steal
-  double steal_seconds = 0;  // taken by the hypervisor for other guests
-  double load_average = 0;   // 1-minute
+  double busy_seconds = 0;      // summed over CPUs: user, nice, system, irq, softirq, steal
+  double steal_seconds = 0;     // taken by the hypervisor for other guests
+  double load_average = 0;      // 1-minute
   double self_cpu_seconds = 0;  // this process's own user + system time
 };
 

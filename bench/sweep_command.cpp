@@ -24,12 +24,15 @@ int DryRun(const SweepPlan& plan, const nlohmann::json& plan_json, const SweepAr
   for (const PlannedRun& r : plan.runs) {
     const auto it = runs.find(r.id);
     const RunState state = it == runs.end() ? RunState::kMissing : StateOfRun(it->second);
-    const bool run = state == RunState::kMissing || (state == RunState::kFailed && args.retry_failed);
+    const bool run =
+        state == RunState::kMissing || (state == RunState::kFailed && args.retry_failed);
     todo += run;
     std::string cmd = "hrad";
     for (const std::string& a : plan.settings[r.setting].SolveArgs()) cmd += " " + a;
     std::printf("%-8s %s%s\n    %s\n",
-                state == RunState::kDone ? "done" : state == RunState::kFailed ? "failed" : "to-run",
+                state == RunState::kDone     ? "done"
+                : state == RunState::kFailed ? "failed"
+                                             : "to-run",
                 r.id.c_str(), r.cachegrind ? " (under cachegrind)" : "", cmd.c_str());
   }
   std::printf("%zu configurations, %zu runs, %d to run\n", plan.settings.size(), plan.runs.size(),
@@ -67,16 +70,17 @@ int RunSweepCommand(const SweepArgs& args) {
     options.hrad = SelfExecutable();
     const SweepOutcome o = RunSweep(plan, store, options);
     if (!args.quiet && o.interrupted) {
-      std::fprintf(stderr, "sweep: interrupted after %d runs (%d failed); the same command resumes\n",
+      std::fprintf(stderr,
+                   "sweep: interrupted after %d runs (%d failed); the same command resumes\n",
                    o.ran, o.failed);
     } else if (!args.quiet) {
-      std::fprintf(stderr,
-                   "sweep: %d runs done now (%d failed, %d skipped) in %.1f s, children %.1f s: "
-                   "the sweep's own share %.2f %%; %s/summary.json\n",
-                   o.ran, o.failed, o.skipped, o.wall_seconds, o.child_wall_seconds,
-                   o.wall_seconds > 0 ? 100 * (o.wall_seconds - o.child_wall_seconds) / o.wall_seconds
-                                      : 0.0,
-                   args.out.c_str());
+      std::fprintf(
+          stderr,
+          "sweep: %d runs done now (%d failed, %d skipped) in %.1f s, children %.1f s: "
+          "the sweep's own share %.2f %%; %s/summary.json\n",
+          o.ran, o.failed, o.skipped, o.wall_seconds, o.child_wall_seconds,
+          o.wall_seconds > 0 ? 100 * (o.wall_seconds - o.child_wall_seconds) / o.wall_seconds : 0.0,
+          args.out.c_str());
     }
     return o.interrupted ? 130 : 0;
   } catch (const SweepConfigError& e) {

@@ -1,9 +1,8 @@
 // `hrad sweep CONFIG.json --out DIR`: the command-line wiring of the sweep.
 #pragma once
 
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace hrad {
 

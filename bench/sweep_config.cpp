@@ -27,12 +27,25 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::set<std::string> kMatrixKeys = {
-    "scenes", "solve", "variants", "threads", "lazy_copy", "lures", "arena", "queue",
-    "scheduler", "pin", "order_seed", "repetitions", "time_limit_seconds", "cachegrind",
-    "cachegrind_time_limit_seconds", "extra_args", "name"};
-const std::set<std::string> kSolveKeys = {"order",       "epsilon",      "min_area",
-                                          "convergence", "oracle",       "max_elements",
+const std::set<std::string> kMatrixKeys = {"scenes",
+                                           "solve",
+                                           "variants",
+                                           "threads",
+                                           "lazy_copy",
+                                           "lures",
+                                           "arena",
+                                           "queue",
+                                           "scheduler",
+                                           "pin",
+                                           "order_seed",
+                                           "repetitions",
+                                           "time_limit_seconds",
+                                           "cachegrind",
+                                           "cachegrind_time_limit_seconds",
+                                           "extra_args",
+                                           "name"};
+const std::set<std::string> kSolveKeys = {"order",       "epsilon",       "min_area",
+                                          "convergence", "oracle",        "max_elements",
                                           "max_shots",   "force_effects", "cull"};
 
 std::string Join(const std::vector<std::string>& items) {
@@ -58,8 +71,7 @@ SweepMatrix Defaults() {
 class Parser {
  public:
   Parser(std::string_view text, std::string source, std::string base_dir, int nproc)
-      : locator_(text), source_(std::move(source)), base_dir_(std::move(base_dir)),
-        nproc_(nproc) {}
+      : locator_(text), source_(std::move(source)), base_dir_(std::move(base_dir)), nproc_(nproc) {}
 
   [[noreturn]] void Fail(const std::string& pointer, const std::string& message) const {
     const JsonLocator::Position p = locator_.ValueAt(pointer);
@@ -113,8 +125,8 @@ class Parser {
         for (const auto& [key, value] : entry->items()) {
           const std::string p = JsonPointerChild(pointer, key);
           if (!kMatrixKeys.count(key))
-            Fail(p, "unknown key (matrix keys: " +
-                        Join({kMatrixKeys.begin(), kMatrixKeys.end()}) + ")");
+            Fail(p, "unknown key (matrix keys: " + Join({kMatrixKeys.begin(), kMatrixKeys.end()}) +
+                        ")");
           if (key == "name") {
             if (!value.is_string()) Fail(p, "expected a string");
             continue;
@@ -129,11 +141,18 @@ class Parser {
     }
     json normalized = json::array();
     for (const SweepMatrix& m : config.matrices)
-      normalized.push_back({{"scenes", m.scene_args}, {"solve", m.solves},
-                            {"variants", m.variants}, {"threads", m.threads},
-                            {"lazy_copy", m.lazy_copy}, {"lures", m.lures}, {"arena", m.arena},
-                            {"queue", m.queue}, {"scheduler", m.scheduler}, {"pin", m.pin},
-                            {"order_seed", m.order_seed}, {"extra_args", m.extra_args},
+      normalized.push_back({{"scenes", m.scene_args},
+                            {"solve", m.solves},
+                            {"variants", m.variants},
+                            {"threads", m.threads},
+                            {"lazy_copy", m.lazy_copy},
+                            {"lures", m.lures},
+                            {"arena", m.arena},
+                            {"queue", m.queue},
+                            {"scheduler", m.scheduler},
+                            {"pin", m.pin},
+                            {"order_seed", m.order_seed},
+                            {"extra_args", m.extra_args},
                             {"repetitions", m.repetitions},
                             {"time_limit_seconds", m.time_limit_seconds},
                             {"cachegrind", m.cachegrind},
@@ -159,22 +178,25 @@ class Parser {
 
   std::vector<std::string> Names(const json& value, const std::string& p,
                                  const std::vector<std::string>& allowed) {
-    return List<std::string>(value, p, [&](const json& v, const std::string& q,
-                                           std::vector<std::string>* out) {
-      if (!v.is_string()) Fail(q, "expected a string (one of " + Join(allowed) + ")");
-      if (std::find(allowed.begin(), allowed.end(), v.get<std::string>()) == allowed.end())
-        Fail(q, "unknown value '" + v.get<std::string>() + "' (one of " + Join(allowed) + ")");
-      out->push_back(v.get<std::string>());
-    });
+    return List<std::string>(
+        value, p, [&](const json& v, const std::string& q, std::vector<std::string>* out) {
+          if (!v.is_string()) Fail(q, "expected a string (one of " + Join(allowed) + ")");
+          if (std::find(allowed.begin(), allowed.end(), v.get<std::string>()) == allowed.end())
+            Fail(q, "unknown value '" + v.get<std::string>() + "' (one of " + Join(allowed) + ")");
+          out->push_back(v.get<std::string>());
+        });
   }
 
   std::vector<std::string> OnOff(const json& value, const std::string& p) {
-    return List<std::string>(value, p, [&](const json& v, const std::string& q,
-                                           std::vector<std::string>* out) {
-      if (v.is_boolean()) out->push_back(v.get<bool>() ? "on" : "off");
-      else if (v == "on" || v == "off") out->push_back(v.get<std::string>());
-      else Fail(q, "expected \"on\", \"off\", true or false");
-    });
+    return List<std::string>(
+        value, p, [&](const json& v, const std::string& q, std::vector<std::string>* out) {
+          if (v.is_boolean())
+            out->push_back(v.get<bool>() ? "on" : "off");
+          else if (v == "on" || v == "off")
+            out->push_back(v.get<std::string>());
+          else
+            Fail(q, "expected \"on\", \"off\", true or false");
+        });
   }
 
   // 1-based thread counts: 2, "nproc", "1..nproc", "1..4", or a list of those.
@@ -212,8 +234,8 @@ class Parser {
     for (const auto& [key, value] : v.items()) {
       const std::string p = JsonPointerChild(q, key);
       if (!kSolveKeys.count(key))
-        Fail(p, "unknown solve option (options: " +
-                    Join({kSolveKeys.begin(), kSolveKeys.end()}) + ")");
+        Fail(p, "unknown solve option (options: " + Join({kSolveKeys.begin(), kSolveKeys.end()}) +
+                    ")");
       if (key == "order") {
         if (!value.is_number_integer() || value < 1 || value > 3) Fail(p, "expected 1, 2 or 3");
       } else if (key == "epsilon") {
@@ -280,14 +302,17 @@ class Parser {
     if (key == "scenes") {
       m->scenes.clear();
       m->scene_args.clear();
-      if (!v.is_array()) Scene(v, p, m);
-      else if (v.empty()) Fail(p, "expected a non-empty list");
+      if (!v.is_array())
+        Scene(v, p, m);
+      else if (v.empty())
+        Fail(p, "expected a non-empty list");
       else
         for (size_t i = 0; i < v.size(); ++i) Scene(v[i], JsonPointerChild(p, i), m);
     } else if (key == "solve") {
-      m->solves = List<json>(v, p, [&](const json& x, const std::string& q, std::vector<json>* out) {
-        out->push_back(Solve(x, q));
-      });
+      m->solves =
+          List<json>(v, p, [&](const json& x, const std::string& q, std::vector<json>* out) {
+            out->push_back(Solve(x, q));
+          });
     } else if (key == "variants") {
       m->variants = Names(v, p, VariantRegistry::Names());
     } else if (key == "threads") {
@@ -303,10 +328,12 @@ class Parser {
         ArenaKind a;
         QueueKind k;
         PinPolicy pp;
-        return key == "arena" ? ParseArena(s, &a) : key == "queue" ? ParseQueue(s, &k) : ParsePin(s, &pp);
+        return key == "arena"   ? ParseArena(s, &a)
+               : key == "queue" ? ParseQueue(s, &k)
+                                : ParsePin(s, &pp);
       };
-      std::vector<std::string> out =
-          List<std::string>(v, p, [&](const json& x, const std::string& q, std::vector<std::string>* o) {
+      std::vector<std::string> out = List<std::string>(
+          v, p, [&](const json& x, const std::string& q, std::vector<std::string>* o) {
             if (!x.is_string() || !ok(x.get<std::string>()))
               Fail(q, key == "arena"   ? "expected an arena: thread, global or system"
                       : key == "queue" ? "expected a queue: naive or optimized"
@@ -322,8 +349,8 @@ class Parser {
             o->push_back(x.get<std::string>());
           });
     } else if (key == "order_seed") {
-      m->order_seed = List<int64_t>(
-          v, p, [&](const json& x, const std::string& q, std::vector<int64_t>* o) {
+      m->order_seed =
+          List<int64_t>(v, p, [&](const json& x, const std::string& q, std::vector<int64_t>* o) {
             if (!x.is_number_integer() || x < 0) Fail(q, "expected an integer >= 0");
             o->push_back(x.get<int64_t>());
           });
@@ -380,8 +407,8 @@ SweepConfig ParseSweepConfig(std::string_view text, const std::string& source,
   } catch (const json::parse_error& e) {
     const JsonLocator locator(text);
     const JsonLocator::Position p = locator.AtOffset(e.byte > 0 ? e.byte - 1 : 0);
-    throw SweepConfigError(source + ":" + std::to_string(p.line) + ":" +
-                           std::to_string(p.column) + ": not valid JSON");
+    throw SweepConfigError(source + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) +
+                           ": not valid JSON");
   }
   Parser parser(text, source, base_dir, nproc);
   return parser.Parse(root);

@@ -3,12 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace hrad {
 
@@ -20,8 +19,8 @@ class SweepConfigError : public std::runtime_error {
 
 // One matrix: every combination of its lists is a configuration (sweep_plan.h).
 struct SweepMatrix {
-  std::string pointer;              // where it is in the config: "" or "/matrix/1"
-  std::vector<std::string> scenes;  // as written: built-in specs or file paths
+  std::string pointer;                  // where it is in the config: "" or "/matrix/1"
+  std::vector<std::string> scenes;      // as written: built-in specs or file paths
   std::vector<std::string> scene_args;  // what `hrad solve` gets (files made absolute)
   std::vector<nlohmann::json> solves;   // each {"order": …, "epsilon": …}, only keys given
   std::vector<std::string> variants;

@@ -30,10 +30,10 @@ std::string FormatNumber(const json& v) {
 
 // What identifies the computation (not how often or how long it may run).
 json IdentityJson(const SweepSetting& s) {
-  return {{"scene", s.scene_arg}, {"solve", s.solve}, {"variant", s.variant},
-          {"threads", s.threads}, {"lazy_copy", s.lazy_copy}, {"lures", s.lures},
-          {"arena", s.arena}, {"queue", s.queue}, {"scheduler", s.scheduler}, {"pin", s.pin},
-          {"order_seed", s.order_seed}, {"extra_args", s.extra_args}};
+  return {{"scene", s.scene_arg}, {"solve", s.solve},           {"variant", s.variant},
+          {"threads", s.threads}, {"lazy_copy", s.lazy_copy},   {"lures", s.lures},
+          {"arena", s.arena},     {"queue", s.queue},           {"scheduler", s.scheduler},
+          {"pin", s.pin},         {"order_seed", s.order_seed}, {"extra_args", s.extra_args}};
 }
 
 std::string MakeId(const SweepSetting& s) {
@@ -51,11 +51,11 @@ std::string MakeId(const SweepSetting& s) {
 }  // namespace
 
 std::vector<std::string> SweepSetting::SolveArgs() const {
-  std::vector<std::string> a = {"solve", scene_arg, "--variant", variant, "--threads",
-                                std::to_string(threads)};
+  std::vector<std::string> a = {"solve", scene_arg,   "--variant",
+                                variant, "--threads", std::to_string(threads)};
   if (variant != "sequential") {
-    a.insert(a.end(), {"--lazy-copy", lazy_copy, "--lures", lures, "--arena", arena, "--queue",
-                       queue});
+    a.insert(a.end(),
+             {"--lazy-copy", lazy_copy, "--lures", lures, "--arena", arena, "--queue", queue});
   }
   // TODO(lead): pass --scheduler once `hrad solve` has it (variants/registry); "paper" is
   // the task manager's built-in heuristic, the only one KnownScheduler accepts today.
@@ -196,9 +196,12 @@ json PlanJson(const SweepConfig& config, const SweepPlan& plan) {
   }
   json order = json::array();
   for (const PlannedRun& r : plan.runs) order.push_back(r.id);
-  return {{"config_hash", config.hash}, {"config_source", config.source},
-          {"description", config.description}, {"config", config.normalized},
-          {"settings", settings}, {"run_order", order}};
+  return {{"config_hash", config.hash},
+          {"config_source", config.source},
+          {"description", config.description},
+          {"config", config.normalized},
+          {"settings", settings},
+          {"run_order", order}};
 }
 
 SweepPlan PlanFromJson(const json& j) {
@@ -207,7 +210,8 @@ SweepPlan PlanFromJson(const json& j) {
   for (const json& s : j.at("settings")) {
     const int index = int(plan.settings.size());
     plan.settings.push_back(SweepSetting::FromJson(s));
-    for (const json& r : s.value("runs", json::array())) setting_of_run[r.get<std::string>()] = index;
+    for (const json& r : s.value("runs", json::array()))
+      setting_of_run[r.get<std::string>()] = index;
   }
   for (const json& r : j.value("run_order", json::array())) {
     const std::string id = r.get<std::string>();
@@ -215,8 +219,10 @@ SweepPlan PlanFromJson(const json& j) {
     if (it == setting_of_run.end()) continue;
     PlannedRun run{id, it->second, 0, false};
     const std::string tail = id.substr(id.find_last_of('.') + 1);
-    if (tail == "cachegrind") run.cachegrind = true;
-    else if (tail.size() > 1 && tail[0] == 'r') run.repetition = std::stoi(tail.substr(1));
+    if (tail == "cachegrind")
+      run.cachegrind = true;
+    else if (tail.size() > 1 && tail[0] == 'r')
+      run.repetition = std::stoi(tail.substr(1));
     plan.runs.push_back(run);
   }
   return plan;

@@ -2,10 +2,9 @@
 // go (repetitions round-robin over configurations), each with a stable id.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "bench/sweep_config.h"
 

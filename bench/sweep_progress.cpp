@@ -13,15 +13,23 @@ std::string FormatDuration(double s) {
   if (!std::isfinite(s)) return "?";
   const long long t = std::llround(std::max(0.0, s));
   char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, t % 3600 / 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%llds", t);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, t % 3600 / 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%llds", t);
   return buf;
 }
 
 SweepProgress::SweepProgress(const SweepPlan& plan, std::vector<int> pending, bool quiet, FILE* out)
-    : plan_(plan), pending_(std::move(pending)), quiet_(quiet), tty_(isatty(fileno(out))),
-      out_(out), total_(int(pending_.size())), sum_by_setting_(plan.settings.size(), 0.0),
+    : plan_(plan),
+      pending_(std::move(pending)),
+      quiet_(quiet),
+      tty_(isatty(fileno(out))),
+      out_(out),
+      total_(int(pending_.size())),
+      sum_by_setting_(plan.settings.size(), 0.0),
       count_by_setting_(plan.settings.size(), 0) {}
 
 SweepProgress::~SweepProgress() { Done(); }
@@ -36,8 +44,9 @@ double SweepProgress::EtaSeconds() const {
     if (plan_.runs[r].cachegrind)  // valgrind: measured once one has finished, else a guess
       t = cachegrind_count_ ? cachegrind_sum_ / cachegrind_count_ : kCachegrindSlowdown * t;
     if (r == current_)  // the one running now: what is left of it
-      t = std::max(0.0, t - std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                           current_start_).count());
+      t = std::max(
+          0.0, t - std::chrono::duration<double>(std::chrono::steady_clock::now() - current_start_)
+                       .count());
     eta += t;
   }
   return eta;
@@ -102,8 +111,7 @@ void SweepProgress::Draw() {
   const int filled = total_ ? done_ * kWidth / total_ : kWidth;
   std::string bar(filled, '#');
   bar.resize(kWidth, '.');
-  std::string line = "sweep: [" + bar + "] " + std::to_string(done_) + "/" +
-                     std::to_string(total_);
+  std::string line = "sweep: [" + bar + "] " + std::to_string(done_) + "/" + std::to_string(total_);
   if (failed_) line += ", " + std::to_string(failed_) + " failed";
   line += ", ETA " + FormatDuration(EtaSeconds());
   if (current_ >= 0) line += "  " + plan_.runs[current_].id;

@@ -42,7 +42,8 @@ class StopSignals {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string UtcNow() {
@@ -105,7 +106,8 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
   const int kept = int(plan.runs.size() - pending.size());
   if (kept > 0)
     progress.Note("sweep: " + std::to_string(kept) + " of " + std::to_string(plan.runs.size()) +
-                  " runs already in " + store.dir() + " (failed ones are redone with --retry-failed)");
+                  " runs already in " + store.dir() +
+                  " (failed ones are redone with --retry-failed)");
   std::optional<CachegrindSetup> cachegrind;
   StopSignals signals;
   for (int index : pending) {
@@ -132,7 +134,8 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
     const std::string cg_out = store.ScratchPath(planned.id, "cachegrind.out");
     const std::vector<std::string> argv =
         planned.cachegrind ? CachegrindCommand(*cachegrind, cg_out, solve) : solve;
-    const double limit = planned.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds;
+    const double limit =
+        planned.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds;
 
     progress.Start(index);
     const std::string started = UtcNow();
@@ -152,8 +155,10 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
     std::string reason = child.ok() ? "" : child.Reason();
     json run = json::object();
     if (child.ok()) {
-      if (std::optional<json> result = ReadResult(result_path)) run = std::move(*result);
-      else reason = "exit status 0 but no readable result JSON";
+      if (std::optional<json> result = ReadResult(result_path))
+        run = std::move(*result);
+      else
+        reason = "exit status 0 but no readable result JSON";
     }
     if (reason.empty() && planned.cachegrind) {
       std::string why;

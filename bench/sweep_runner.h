@@ -2,9 +2,8 @@
 // a hang or a nonzero exit is recorded as a failed run and the sweep goes on.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "bench/sweep_plan.h"
 #include "bench/sweep_store.h"
@@ -19,7 +18,7 @@ struct SweepRunOptions {
 
 struct SweepOutcome {
   int ran = 0, ok = 0, failed = 0, skipped = 0;
-  bool interrupted = false;  // SIGINT or SIGTERM: the run in flight was killed, not recorded
+  bool interrupted = false;       // SIGINT or SIGTERM: the run in flight was killed, not recorded
   double wall_seconds = 0;        // this invocation, summary included
   double child_wall_seconds = 0;  // summed over the children it ran
   nlohmann::json ToJson() const;  // with the sweep's own overhead share

@@ -47,7 +47,9 @@ RunState StateOfRun(const json& run) {
   return run["sweep"].value("status", "") == "ok" ? RunState::kDone : RunState::kFailed;
 }
 
-std::optional<json> ReadPlan(const std::string& dir) { return ReadJson(fs::path(dir) / "plan.json"); }
+std::optional<json> ReadPlan(const std::string& dir) {
+  return ReadJson(fs::path(dir) / "plan.json");
+}
 
 std::map<std::string, json> ReadRuns(const std::string& dir) {
   std::map<std::string, json> runs;
@@ -103,7 +105,9 @@ SweepStore SweepStore::Open(const std::string& dir, const json& plan, bool force
 }
 
 SweepStore::SweepStore(SweepStore&& other) noexcept
-    : dir_(std::move(other.dir_)), lock_fd_(other.lock_fd_), states_(std::move(other.states_)),
+    : dir_(std::move(other.dir_)),
+      lock_fd_(other.lock_fd_),
+      states_(std::move(other.states_)),
       notes_(std::move(other.notes_)) {
   other.lock_fd_ = -1;
 }

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -30,9 +30,8 @@ json Value(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 struct RunMetrics {
   double wall = kNaN, process_wall = kNaN, lock = kNaN, idle_task = kNaN, idle_barrier = kNaN,
-         busy = kNaN, shots = kNaN, elements = kNaN, leaves = kNaN, rays = kNaN,
-         convergence = kNaN, in_use = kNaN, reserved = kNaN, utilisation = kNaN,
-         peak_rss = kNaN, l1 = kNaN, l2 = kNaN;
+         busy = kNaN, shots = kNaN, elements = kNaN, leaves = kNaN, rays = kNaN, convergence = kNaN,
+         in_use = kNaN, reserved = kNaN, utilisation = kNaN, peak_rss = kNaN, l1 = kNaN, l2 = kNaN;
   bool papi = false;
   // class -> wait seconds, hold seconds, acquisitions, contended
   std::map<std::string, std::array<double, 4>> locks;
@@ -146,21 +145,24 @@ json Deviation(const Group& g, const Group& ref) {
 
 json Cache(const Group& g) {
   json measured = nullptr;
-  if (!g.metrics.empty() && std::all_of(g.metrics.begin(), g.metrics.end(),
-                                        [](const RunMetrics& m) { return m.papi; }))
-    measured = {{"simulated", false},
-                {"source", "PAPI"},
-                {"l1_hit_rate", Value(MedianOf(g.metrics, [](const RunMetrics& m) { return m.l1; }))},
-                {"l2_hit_rate", Value(MedianOf(g.metrics, [](const RunMetrics& m) { return m.l2; }))}};
+  if (!g.metrics.empty() &&
+      std::all_of(g.metrics.begin(), g.metrics.end(), [](const RunMetrics& m) { return m.papi; }))
+    measured = {
+        {"simulated", false},
+        {"source", "PAPI"},
+        {"l1_hit_rate", Value(MedianOf(g.metrics, [](const RunMetrics& m) { return m.l1; }))},
+        {"l2_hit_rate", Value(MedianOf(g.metrics, [](const RunMetrics& m) { return m.l2; }))}};
   json simulated = nullptr;
-  if (g.cachegrind && g.cachegrind->contains("cachegrind")) simulated = (*g.cachegrind)["cachegrind"];
+  if (g.cachegrind && g.cachegrind->contains("cachegrind"))
+    simulated = (*g.cachegrind)["cachegrind"];
   json out = !measured.is_null() ? measured : simulated;
   if (out.is_null()) {
     std::string reason = "no PAPI counters here, and no cachegrind run";
     if (!g.ok.empty()) {
       const json& papi = (*g.ok.front()).value("papi", json::object());
-      if (papi.contains("reason")) reason = "PAPI: " + papi["reason"].get<std::string>() +
-                                            "; no cachegrind run (\"cachegrind\": true runs one)";
+      if (papi.contains("reason"))
+        reason = "PAPI: " + papi["reason"].get<std::string>() +
+                 "; no cachegrind run (\"cachegrind\": true runs one)";
     }
     return {{"available", false}, {"reason", reason}};
   }
@@ -215,8 +217,11 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
     c.erase("scene_arg");
     c.erase("cachegrind_time_limit_seconds");
     c.erase("time_limit_seconds");
-    c["runs"] = {{"planned", s.repetitions}, {"ok", g.ok.size()}, {"failed", g.failures.size()},
-                 {"under_load", g.under_load}, {"failures", g.failures}};
+    c["runs"] = {{"planned", s.repetitions},
+                 {"ok", g.ok.size()},
+                 {"failed", g.failures.size()},
+                 {"under_load", g.under_load},
+                 {"failures", g.failures}};
     const auto& m = g.metrics;
     const double wall = g.median_wall;
     double min = kNaN, max = kNaN;
@@ -225,7 +230,9 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
       min = std::isfinite(min) ? std::min(min, r.wall) : r.wall;
       max = std::isfinite(max) ? std::max(max, r.wall) : r.wall;
     }
-    c["wall_seconds"] = {{"median", Value(wall)}, {"min", Value(min)}, {"max", Value(max)},
+    c["wall_seconds"] = {{"median", Value(wall)},
+                         {"min", Value(min)},
+                         {"max", Value(max)},
                          {"spread", Value(wall > 0 ? (max - min) / wall : kNaN)}};
     c["process_seconds_median"] =
         Value(MedianOf(m, [](const RunMetrics& r) { return r.process_wall; }));
@@ -272,8 +279,10 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
             return it == r.locks.end() ? kNaN : it->second[k];
           }));
         };
-        locks[cls] = {{"wait_seconds", field(0)}, {"hold_seconds", field(1)},
-                      {"acquisitions", field(2)}, {"contended", field(3)}};
+        locks[cls] = {{"wait_seconds", field(0)},
+                      {"hold_seconds", field(1)},
+                      {"acquisitions", field(2)},
+                      {"contended", field(3)}};
       }
     c["locks"] = locks;
     c["shots"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.shots; }));
@@ -298,9 +307,12 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
                     "compare medians, rerun on a quiet machine before publishing");
   return {{"hrad_version", HRAD_VERSION},
           {"notes", notes},
-          {"runs", {{"planned", planned}, {"ok", ok}, {"failed", failed},
-                    {"missing", planned - ok - failed < 0 ? 0 : planned - ok - failed},
-                    {"under_load", under_load}}},
+          {"runs",
+           {{"planned", planned},
+            {"ok", ok},
+            {"failed", failed},
+            {"missing", planned - ok - failed < 0 ? 0 : planned - ok - failed},
+            {"under_load", under_load}}},
           {"definitions",
            {{"wall_seconds", "the solve's own wall time (stats.wall_seconds), over ok runs"},
             {"speedup_vs_sequential", "median wall of the sequential reference / median wall"},
@@ -309,8 +321,9 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
              "complete = threads * median wall; lock = median over runs of the summed lock "
              "waits (locks[].wait_cycles / cycles_per_second); corrected = complete - lock"},
             {"idle_task_seconds", "median over runs of the workers' summed idle-for-tasks time"},
-            {"answer_deviation", "as analysis/compare_surfaces.py, against the sequential "
-                                 "reference's first run; worst over this configuration's runs"}}},
+            {"answer_deviation",
+             "as analysis/compare_surfaces.py, against the sequential "
+             "reference's first run; worst over this configuration's runs"}}},
           {"configurations", configurations}};
 }
 

@@ -8,9 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace {
 
@@ -32,25 +31,39 @@ bool HaveMatplotlib() {
 }
 
 std::string Figures(const fs::path& dir, std::string* output) {
-  return std::to_string(Run("/usr/bin/python3 " HRAD_SOURCE_DIR "/analysis/figures.py " +
-                                dir.string(), output));
+  return std::to_string(
+      Run("/usr/bin/python3 " HRAD_SOURCE_DIR "/analysis/figures.py " + dir.string(), output));
 }
 
 json Config(const std::string& variant, int threads, const std::string& queue, double wall,
             bool simulated_cache) {
-  json c = {{"scene", "office-floor"}, {"variant", variant}, {"threads", threads},
-            {"queue", queue}, {"lazy_copy", "on"}, {"lures", "on"}, {"arena", "thread"},
-            {"scheduler", "paper"}, {"pin", "none"},
-            {"wall_seconds", {{"median", wall}}},
-            {"speedup_vs_sequential", 2.0 / wall}, {"speedup_note", nullptr},
-            {"cumulated_seconds", {{"complete", threads * wall}, {"lock", 0.1 * threads},
-                                   {"corrected", threads * wall - 0.1 * threads}}},
-            {"idle_task_seconds", 0.05}, {"idle_barrier_seconds", 0.01}, {"shots", 60},
-            {"locks", {{"receiver", {{"wait_seconds", 0.06}}}, {"task_manager", {{"wait_seconds", 0.04}}}}},
-            {"memory", {{"utilisation", 0.2 + 0.1 * threads}}},
-            {"answer_deviation", {{"power_weighted_mean", 0.001}, {"worst_at_1_percent_power", 0.004}}}};
-  c["cache"] = simulated_cache ? json{{"simulated", true}, {"d1_hit_rate", 0.97}, {"ll_hit_rate", 0.5}}
-                               : json{{"available", false}, {"reason", "no counters"}};
+  json c = {
+      {"scene", "office-floor"},
+      {"variant", variant},
+      {"threads", threads},
+      {"queue", queue},
+      {"lazy_copy", "on"},
+      {"lures", "on"},
+      {"arena", "thread"},
+      {"scheduler", "paper"},
+      {"pin", "none"},
+      {"wall_seconds", {{"median", wall}}},
+      {"speedup_vs_sequential", 2.0 / wall},
+      {"speedup_note", nullptr},
+      {"cumulated_seconds",
+       {{"complete", threads * wall},
+        {"lock", 0.1 * threads},
+        {"corrected", threads * wall - 0.1 * threads}}},
+      {"idle_task_seconds", 0.05},
+      {"idle_barrier_seconds", 0.01},
+      {"shots", 60},
+      {"locks",
+       {{"receiver", {{"wait_seconds", 0.06}}}, {"task_manager", {{"wait_seconds", 0.04}}}}},
+      {"memory", {{"utilisation", 0.2 + 0.1 * threads}}},
+      {"answer_deviation", {{"power_weighted_mean", 0.001}, {"worst_at_1_percent_power", 0.004}}}};
+  c["cache"] = simulated_cache
+                   ? json{{"simulated", true}, {"d1_hit_rate", 0.97}, {"ll_hit_rate", 0.5}}
+                   : json{{"available", false}, {"reason", "no counters"}};
   return c;
 }
 
@@ -64,12 +77,18 @@ TEST(Figures, EveryFigureInPngAndSvg) {
     for (const std::string queue : {"naive", "optimized"})
       for (int t : {1, 2}) configs.push_back(Config(variant, t, queue, 2.2 / t, false));
   std::ofstream(dir / "summary.json") << json{{"configurations", configs}}.dump();
-  std::ofstream(dir / "simulated" / "transfer.json")
-      << json{{"configurations", {{{"variant", "transfer"}, {"queue", "optimized"}, {"threads", 4},
-                                   {"speedup_vs_sequential", 3.5}, {"simulated", true}},
-                                  {{"variant", "transfer"}, {"queue", "optimized"}, {"threads", 8},
-                                   {"speedup_vs_sequential", 6.0}, {"simulated", true}}}}}
-             .dump();
+  std::ofstream(dir / "simulated" / "transfer.json") << json{
+      {"configurations",
+       {{{"variant", "transfer"},
+         {"queue", "optimized"},
+         {"threads", 4},
+         {"speedup_vs_sequential", 3.5},
+         {"simulated", true}},
+        {{"variant", "transfer"},
+         {"queue", "optimized"},
+         {"threads", 8},
+         {"speedup_vs_sequential", 6.0},
+         {"simulated", true}}}}}.dump();
   std::string output;
   ASSERT_EQ(Figures(dir, &output), "0") << output;
   for (const char* name : {"fig5_1a", "fig5_1b", "locks", "schedulers", "arena", "cache"})

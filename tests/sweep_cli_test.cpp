@@ -9,10 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -59,12 +58,14 @@ std::map<std::string, std::string> Started(const fs::path& out) {
   std::map<std::string, std::string> m;
   for (const auto& e : fs::directory_iterator(out / "runs"))
     if (e.path().extension() == ".json")
-      m[e.path().stem().string()] = ReadJson(e.path())["sweep"]["started_at"].get<std::string>() +
-                                    std::to_string(fs::last_write_time(e.path()).time_since_epoch().count());
+      m[e.path().stem().string()] =
+          ReadJson(e.path())["sweep"]["started_at"].get<std::string>() +
+          std::to_string(fs::last_write_time(e.path()).time_since_epoch().count());
   return m;
 }
 
-void ExpectRejected(const std::string& name, const std::string& config, const std::string& message) {
+void ExpectRejected(const std::string& name, const std::string& config,
+                    const std::string& message) {
   const std::string path = Write(name, config);
   const fs::path out = Dir() / ("out-" + name);
   fs::remove_all(out);
@@ -87,8 +88,8 @@ TEST(SweepCli, BadConfigsExit2WithTheJsonPath) {
   ExpectRejected("solve.json", "{" + ok + R"(, "solve": {"convergence": 1.5}})",
                  ": /solve/convergence: expected a number in [0, 1)");
   ExpectRejected("syntax.json", "{" + ok + ",}", "not valid JSON");
-  const CommandRun missing = Hrad("sweep " + (Dir() / "none.json").string() + " --out " +
-                                  (Dir() / "out-none").string());
+  const CommandRun missing =
+      Hrad("sweep " + (Dir() / "none.json").string() + " --out " + (Dir() / "out-none").string());
   EXPECT_EQ(missing.status, 2) << missing.output;
   EXPECT_FALSE(fs::exists(Dir() / "out-none"));
 }
@@ -171,12 +172,14 @@ TEST_F(SweepRun, ResumeKeepsFinishedRunsAndIgnoresHalfWrittenFiles) {
   const auto before = Started(out_);
   ASSERT_EQ(before.size(), 7u);
   // A sweep killed mid-write leaves a temp file beside the runs and its child's scratch.
-  std::ofstream(out_ / "runs" / "cornell.sequential.t1.0000.r0.json.hrad-tmp-4242") << "{\"sweep\": {\"st";
+  std::ofstream(out_ / "runs" / "cornell.sequential.t1.0000.r0.json.hrad-tmp-4242")
+      << "{\"sweep\": {\"st";
   std::ofstream(out_ / "tmp" / "x.json.hrad-tmp-4243") << "{";
   // And one finished run removed: only it is run again.
   std::string removed;
   for (const auto& [id, unused] : before)
-    if (id.find(".transfer.") != std::string::npos && id.size() > 3 && id.substr(id.size() - 3) == ".r1")
+    if (id.find(".transfer.") != std::string::npos && id.size() > 3 &&
+        id.substr(id.size() - 3) == ".r1")
       removed = id;
   ASSERT_FALSE(removed.empty());
   fs::remove(out_ / "runs" / (removed + ".json"));
@@ -238,9 +241,10 @@ TEST(SweepCli, InterruptKillsTheChildAndRecordsNothing) {
       "solve": {"order": 3, "epsilon": 1e-9}, "variants": ["transfer"], "threads": 2})");
   const fs::path out = Dir() / "out-hang";
   fs::remove_all(out);
-  const std::string sh = "sh -c '" + std::string(HRAD_BINARY) + " sweep " + config + " --out " +
-                         out.string() + " -q & p=$!; sleep 1.5; kill -TERM $p; wait $p; echo rc=$?; " +
-                         "sleep 0.3; pgrep -f [o]ut-hang/tmp || echo no-child'";  // [o]: not sh itself
+  const std::string sh =
+      "sh -c '" + std::string(HRAD_BINARY) + " sweep " + config + " --out " + out.string() +
+      " -q & p=$!; sleep 1.5; kill -TERM $p; wait $p; echo rc=$?; " +
+      "sleep 0.3; pgrep -f [o]ut-hang/tmp || echo no-child'";  // [o]: not sh itself
   FILE* pipe = popen(sh.c_str(), "r");
   std::string output;
   char buf[4096];

@@ -119,11 +119,31 @@ TEST(SweepPlan, SolveArgumentsAndPlanRoundTrip) {
   const SweepPlan plan = ExpandPlan(c);
   ASSERT_EQ(plan.settings.size(), 1u);
   const std::vector<std::string> args = plan.settings[0].SolveArgs();
-  const std::vector<std::string> want = {
-      "solve", "office-floor:rooms=2", "--variant", "transfer", "--threads", "2",
-      "--lazy-copy", "on", "--lures", "off", "--arena", "thread", "--queue", "optimized",
-      "--pin", "none", "--convergence", "0.9", "--no-cull", "--epsilon", "1.5e-06", "--order",
-      "1", "--max-shots", "9"};
+  const std::vector<std::string> want = {"solve",
+                                         "office-floor:rooms=2",
+                                         "--variant",
+                                         "transfer",
+                                         "--threads",
+                                         "2",
+                                         "--lazy-copy",
+                                         "on",
+                                         "--lures",
+                                         "off",
+                                         "--arena",
+                                         "thread",
+                                         "--queue",
+                                         "optimized",
+                                         "--pin",
+                                         "none",
+                                         "--convergence",
+                                         "0.9",
+                                         "--no-cull",
+                                         "--epsilon",
+                                         "1.5e-06",
+                                         "--order",
+                                         "1",
+                                         "--max-shots",
+                                         "9"};
   EXPECT_EQ(args, want);
   EXPECT_EQ(plan.settings[0].id.rfind("office-floor_rooms_2.transfer.t2.lures-off.", 0), 0u);
 
@@ -135,8 +155,10 @@ TEST(SweepPlan, SolveArgumentsAndPlanRoundTrip) {
 }
 
 TEST(SweepConfig, HashIgnoresLayoutAndDescription) {
-  EXPECT_EQ(Parse(R"({"scenes": ["cornell"], "variants": ["sequential"]})").hash,
-            Parse("{\"description\": \"x\",\n \"variants\": \"sequential\", \"scenes\": \"cornell\"}").hash);
+  EXPECT_EQ(
+      Parse(R"({"scenes": ["cornell"], "variants": ["sequential"]})").hash,
+      Parse("{\"description\": \"x\",\n \"variants\": \"sequential\", \"scenes\": \"cornell\"}")
+          .hash);
   EXPECT_NE(Parse(R"({"scenes": ["cornell"], "variants": ["sequential"]})").hash,
             Parse(R"({"scenes": ["cornell"], "variants": ["sequential"], "repetitions": 2})").hash);
 }
@@ -159,17 +181,23 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
   EXPECT_NE(ErrorOf(R"({"scenes": ["cornell"], "variants": ["sequential", "magic"]})")
                 .find("/variants/1: unknown value 'magic'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"(, "solve": {"epsilon": -1}})").find("/solve/epsilon: expected a positive number"),
+  EXPECT_NE(ErrorOf("{" + base + R"(, "solve": {"epsilon": -1}})")
+                .find("/solve/epsilon: expected a positive number"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"(, "solve": [{}, {"ordr": 1}]})").find("/solve/1/ordr: unknown solve option"),
+  EXPECT_NE(ErrorOf("{" + base + R"(, "solve": [{}, {"ordr": 1}]})")
+                .find("/solve/1/ordr: unknown solve option"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"(, "arena": ["thread", "tcmalloc"]})").find("/arena/1: expected an arena"),
+  EXPECT_NE(ErrorOf("{" + base + R"(, "arena": ["thread", "tcmalloc"]})")
+                .find("/arena/1: expected an arena"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"(, "scheduler": "stealing"})").find("/scheduler: unknown scheduler"),
+  EXPECT_NE(
+      ErrorOf("{" + base + R"(, "scheduler": "stealing"})").find("/scheduler: unknown scheduler"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"(, "lures": "maybe"})").find("/lures: expected"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + R"(, "lures": "maybe"})").find("/lures: expected"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"variants": ["sequential"]})").find("/: no \"scenes\""), std::string::npos);
-  EXPECT_NE(ErrorOf("{" + base + ", \"repetitions\": 1, \"repetitions\": 2}").find("/repetitions: key given twice"),
+  EXPECT_NE(ErrorOf("{" + base + ", \"repetitions\": 1, \"repetitions\": 2}")
+                .find("/repetitions: key given twice"),
             std::string::npos);
   EXPECT_NE(ErrorOf("{\"scenes\": [").find("config.json:1:"), std::string::npos);
   EXPECT_NE(ErrorOf("{\"scenes\": [").find("not valid JSON"), std::string::npos);

@@ -21,27 +21,44 @@ using nlohmann::json;
 // A `hrad solve` result as the sweep records it. Locks: two classes waiting `lock` s in all
 // at 1 GHz; each of the threads idles 0.1 s for tasks.
 json MakeRun(const std::string& id, double wall, int threads, int elements, double lock,
-         double red_a = 1.0) {
-  json locks = json::array({{{"class", "receiver"}, {"acquisitions", 10}, {"contended", 2},
-                             {"wait_cycles", lock * 0.25e9}, {"hold_cycles", 0}},
-                            {{"class", "task_manager"}, {"acquisitions", 4}, {"contended", 1},
-                             {"wait_cycles", lock * 0.75e9}, {"hold_cycles", 0}}});
+             double red_a = 1.0) {
+  json locks = json::array({{{"class", "receiver"},
+                             {"acquisitions", 10},
+                             {"contended", 2},
+                             {"wait_cycles", lock * 0.25e9},
+                             {"hold_cycles", 0}},
+                            {{"class", "task_manager"},
+                             {"acquisitions", 4},
+                             {"contended", 1},
+                             {"wait_cycles", lock * 0.75e9},
+                             {"hold_cycles", 0}}});
   json workers = json::array();
   for (int i = 0; i < threads; ++i)
-    workers.push_back({{"worker", i}, {"busy_cycles", 1e9}, {"idle_task_cycles", 1e8},
+    workers.push_back({{"worker", i},
+                       {"busy_cycles", 1e9},
+                       {"idle_task_cycles", 1e8},
                        {"idle_barrier_cycles", 5e7}});
-  return {{"scene", {{"name", "cornell"}}},
-          {"stats", {{"wall_seconds", wall}, {"elements", elements}, {"shooting_iterations", 7},
-                     {"visibility_rays", 100}, {"leaves", elements / 2}, {"convergence", 0.99}}},
-          {"surfaces", json::array({{{"name", "a"}, {"area", 1.0}, {"radiosity", {red_a, 1.0, 1.0}}},
-                                    {{"name", "b"}, {"area", 1.0}, {"radiosity", {2.0, 2.0, 2.0}}}})},
-          {"locks", locks},
-          {"threads", workers},
-          {"cycles_per_second", 1e9},
-          {"memory", {{"element_bytes_in_use", 50}, {"element_bytes_reserved", 200}}},
-          {"papi", {{"available", false}, {"reason", "no counters in this VM"}}},
-          {"sweep", {{"id", id}, {"status", "ok"}, {"process_wall_seconds", wall + 0.05},
-                     {"load", {{"under_load", wall == 1.2}}}}}};
+  return {
+      {"scene", {{"name", "cornell"}}},
+      {"stats",
+       {{"wall_seconds", wall},
+        {"elements", elements},
+        {"shooting_iterations", 7},
+        {"visibility_rays", 100},
+        {"leaves", elements / 2},
+        {"convergence", 0.99}}},
+      {"surfaces", json::array({{{"name", "a"}, {"area", 1.0}, {"radiosity", {red_a, 1.0, 1.0}}},
+                                {{"name", "b"}, {"area", 1.0}, {"radiosity", {2.0, 2.0, 2.0}}}})},
+      {"locks", locks},
+      {"threads", workers},
+      {"cycles_per_second", 1e9},
+      {"memory", {{"element_bytes_in_use", 50}, {"element_bytes_reserved", 200}}},
+      {"papi", {{"available", false}, {"reason", "no counters in this VM"}}},
+      {"sweep",
+       {{"id", id},
+        {"status", "ok"},
+        {"process_wall_seconds", wall + 0.05},
+        {"load", {{"under_load", wall == 1.2}}}}}};
 }
 
 void Put(const fs::path& dir, const std::string& id, const json& j) {
@@ -62,7 +79,9 @@ class SweepSummaryTest : public ::testing::Test {
                                "c.json", ".", 2);
     plan_ = ExpandPlan(config_);
     ASSERT_EQ(plan_.settings.size(), 3u);  // sequential, transfer x1, transfer x2
-    auto id = [&](int setting, int rep) { return plan_.settings[setting].id + ".r" + std::to_string(rep); };
+    auto id = [&](int setting, int rep) {
+      return plan_.settings[setting].id + ".r" + std::to_string(rep);
+    };
     const double seq[] = {1.0, 1.2, 0.9}, one[] = {1.1, 1.3, 1.2};
     for (int r = 0; r < 3; ++r) {
       Put(dir_, id(0, r), MakeRun(id(0, r), seq[r], 1, 1000, 0));
@@ -71,8 +90,8 @@ class SweepSummaryTest : public ::testing::Test {
     // Two threads: one run is 10 % off on one channel, one is exact, the third failed.
     Put(dir_, id(2, 0), MakeRun(id(2, 0), 0.6, 2, 1030, 0.1, 1.1));
     Put(dir_, id(2, 1), MakeRun(id(2, 1), 0.5, 2, 1030, 0.2));
-    Put(dir_, id(2, 2), {{"sweep", {{"id", id(2, 2)}, {"status", "failed"},
-                                    {"reason", "timeout after 2 s"}}}});
+    Put(dir_, id(2, 2),
+        {{"sweep", {{"id", id(2, 2)}, {"status", "failed"}, {"reason", "timeout after 2 s"}}}});
     // Half-written files never count.
     std::ofstream(dir_ / "runs" / (id(0, 0) + ".json.hrad-tmp-77")) << "{\"stats\": {";
     summary_ = SummarizeSweep(plan_, ReadRuns(dir_.string()));
@@ -152,7 +171,8 @@ TEST_F(SweepSummaryTest, AnswerDeviationAsCompareSurfaces) {
   EXPECT_EQ(d["runs_compared"], 2);
   EXPECT_DOUBLE_EQ(Config(0)["answer_deviation"]["worst"].get<double>(), 0);
   std::string why;
-  EXPECT_FALSE(CompareAnswers(MakeRun("x", 1, 1, 1, 0), json{{"scene", {{"name", "cornell"}}}}, &why));
+  EXPECT_FALSE(
+      CompareAnswers(MakeRun("x", 1, 1, 1, 0), json{{"scene", {{"name", "cornell"}}}}, &why));
   EXPECT_EQ(why, "no per-surface results");
 }
 
