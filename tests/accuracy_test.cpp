@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/hrad_command.h"
+
 #include "bench/accuracy_error.h"
 
 namespace hrad {
@@ -57,21 +59,8 @@ TEST(PointwiseL1, KnownAnswer) {
   EXPECT_THROW(PointwiseL1(sol, ref), std::invalid_argument);
 }
 
-struct CommandRun {
-  int status;
-  std::string output;
-};
-
-CommandRun Hrad(const std::string& args) {
-  const std::string cmd = std::string(HRAD_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using hrad::testing::CommandRun;
+using hrad::testing::Hrad;
 
 fs::path FreshDir(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("hrad_accuracy_test_" + name);

@@ -11,25 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/hrad_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun Hrad(const std::string& args) {
-  const std::string cmd = std::string(HRAD_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using hrad::testing::CommandRun;
+using hrad::testing::Hrad;
 
 fs::path Dir() {
   const fs::path d = fs::path(::testing::TempDir()) / "hrad_cli_test";
