@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/accuracy_error.h"
+#include "bench/machine_load.h"
 #include "bench/output_file.h"
 #include "bench/topology.h"
 #include "scenes/builtin.h"
@@ -31,13 +32,6 @@ struct Sample {
   std::vector<SurfaceValue> surfaces;
   PointSamples points;
 };
-
-double LoadAverage() {
-  std::ifstream in("/proc/loadavg");
-  double one = -1;
-  in >> one;
-  return one;
-}
 
 std::string MachineName() {
   if (const char* m = std::getenv("HRAD_MACHINE"); m != nullptr && *m != '\0') return m;
@@ -228,10 +222,10 @@ int RunAccuracy(const AccuracyArgs& a) {
   int done = 0;
   for (int rep = 0; rep < a.repetitions; ++rep)
     for (Point& p : points) {
-      const double load_before = LoadAverage();
+      const double load_before = SampleMachine().load_average;
       const Sample s = Solve(scene, Options(a, p.order, p.epsilon), k);
       p.walls.push_back(s.wall_seconds);
-      p.loads.push_back(std::max(load_before, LoadAverage()));
+      p.loads.push_back(std::max(load_before, SampleMachine().load_average));
       if (rep == 0) {  // solves are deterministic: the answer and counters are the same
         AccuracyError err = CompareSurfaces(s.surfaces, ref.surfaces);
         if (k > 0) err.pointwise_l1 = PointwiseL1(s.points, ref.points);

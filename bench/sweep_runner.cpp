@@ -64,18 +64,6 @@ std::string Quoted(const std::vector<std::string>& argv) {
   return out;
 }
 
-std::optional<json> ReadResult(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream s;
-  s << in.rdbuf();
-  try {
-    return json::parse(s.str());
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
-}
-
 }  // namespace
 
 json SweepOutcome::ToJson() const {
@@ -155,7 +143,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
     std::string reason = child.ok() ? "" : child.Reason();
     json run = json::object();
     if (child.ok()) {
-      if (std::optional<json> result = ReadResult(result_path))
+      if (std::optional<json> result = ReadJsonFile(result_path))
         run = std::move(*result);
       else
         reason = "exit status 0 but no readable result JSON";

@@ -19,17 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::optional<json> ReadJson(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream s;
-  s << in.rdbuf();
-  try {
-    return json::parse(s.str());
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
-}
+std::optional<json> ReadJson(const fs::path& path) { return ReadJsonFile(path.string()); }
 
 void WriteWhole(const fs::path& path, const json& j) {
   PendingOutputs out;  // temp name beside `path`, renamed into place
@@ -138,6 +128,18 @@ void SweepStore::ClearScratch(const std::string& id) const {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(dir_) / "tmp", ec))
     if (e.path().filename().string().rfind(id + ".", 0) == 0) fs::remove(e.path(), ec);
+}
+
+std::optional<json> ReadJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream s;
+  s << in.rdbuf();
+  try {
+    return json::parse(s.str());
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace hrad

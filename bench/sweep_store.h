@@ -54,5 +54,7 @@ std::optional<nlohmann::json> ReadPlan(const std::string& dir);
 std::map<std::string, nlohmann::json> ReadRuns(const std::string& dir);
 // The state a run file's contents say.
 RunState StateOfRun(const nlohmann::json& run);
+// A JSON file's contents; null when absent or unreadable (a half-written file).
+std::optional<nlohmann::json> ReadJsonFile(const std::string& path);
 
 }  // namespace hrad

@@ -13,6 +13,7 @@
 
 #include "variants/registry.h"
 #include "variants/run_common.h"
+#include "variants/task_manager.h"
 #include "variants/worker_pool.h"
 
 namespace hrad {
@@ -204,16 +205,7 @@ class StealingScheduler final : public Scheduler {
   bool Schedules(std::string_view variant) const override { return variant == "transfer"; }
   int64_t RunTransfers(TransferRun& run) override {
     StealingTasks tasks(run.state, *this, static_cast<int>(run.workers.size()));
-    RunWorkers(run.workers, run.counters, run.probe, [&](Worker& w) {
-      Task t;
-      while (tasks.Next(w, &t)) {
-        RunTransfer(run.state, w, t);
-        tasks.Done(w, t);
-        run.clock.Maybe(run.probe, run.state, tasks.shots());
-      }
-    });
-    run.stats.runtime_concurrency = static_cast<int>(run.workers.size());
-    return tasks.shots();
+    return DrainTasks(run, tasks);
   }
 };
 

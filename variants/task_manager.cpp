@@ -115,16 +115,7 @@ void TaskManager::Done(Worker& w, const Task& task) {
 
 int64_t RunTaskManager(TransferRun& run, Scheduler& policy) {
   TaskManager tasks(run.state, policy, static_cast<int>(run.workers.size()));
-  RunWorkers(run.workers, run.counters, run.probe, [&](Worker& w) {
-    Task t;
-    while (tasks.Next(w, &t)) {
-      RunTransfer(run.state, w, t);
-      tasks.Done(w, t);
-      run.clock.Maybe(run.probe, run.state, tasks.shots());
-    }
-  });
-  run.stats.runtime_concurrency = static_cast<int>(run.workers.size());
-  return tasks.shots();
+  return DrainTasks(run, tasks);
 }
 
 }  // namespace hrad

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "variants/run_common.h"
 #include "variants/scheduler.h"
 #include "variants/shared_state.h"
 
@@ -42,6 +43,22 @@ class TaskManager {
   std::atomic<int64_t> shots_{0};  // written under lock_, read for progress without it
   bool stopping_ = false;
 };
+
+// The workers of a transfer-level run taking their tasks from `tasks` (Next, Done, shots:
+// a TaskManager or a scheduler's own) until it has none; returns the shots.
+template <class Tasks>
+int64_t DrainTasks(TransferRun& run, Tasks& tasks) {
+  RunWorkers(run.workers, run.counters, run.probe, [&](Worker& w) {
+    Task t;
+    while (tasks.Next(w, &t)) {
+      RunTransfer(run.state, w, t);
+      tasks.Done(w, t);
+      run.clock.Maybe(run.probe, run.state, tasks.shots());
+    }
+  });
+  run.stats.runtime_concurrency = static_cast<int>(run.workers.size());
+  return tasks.shots();
+}
 
 // The workers of a transfer-level run taking their tasks from one task manager whose
 // emitters and receiver order come from `policy`; returns the shots.
