@@ -185,12 +185,17 @@ const Element* FindCounterpart(const Element* root, Shape shape, const ElementLa
   return x;
 }
 
-Element* DeepCopyHierarchy(const Element* root, const ElementLayout& layout,
-                           ElementAllocator& alloc) {
+Element* CopyRoot(const Element* source, const ElementLayout& layout, ElementAllocator& alloc) {
   Element* copy = static_cast<Element*>(alloc.Allocate(layout.stride()));
-  std::memcpy(static_cast<void*>(copy), root, layout.stride());
+  std::memcpy(static_cast<void*>(copy), source, layout.stride());
   copy->children = nullptr;
   copy->touched = 0;
+  return copy;
+}
+
+Element* DeepCopyHierarchy(const Element* root, const ElementLayout& layout,
+                           ElementAllocator& alloc) {
+  Element* copy = CopyRoot(root, layout, alloc);
   if (!root->IsLeaf()) {
     CopyChildren(copy, *root, layout, alloc);
     for (int c = 0; c < kChildren; ++c) {

@@ -125,6 +125,11 @@ const Element* FindLeaf(const Element* root, Shape shape, const ElementLayout& l
 const Element* FindCounterpart(const Element* root, Shape shape, const ElementLayout& layout,
                                const Element& e);
 
+// A lazy copy of `source`: its root alone (coefficients, no children), from `alloc`. A
+// transfer shooting from it takes lower levels from `source` on demand
+// (TransferContext::emitter_source).
+Element* CopyRoot(const Element* source, const ElementLayout& layout, ElementAllocator& alloc);
+
 // A copy of a whole hierarchy, every block from `alloc`.
 Element* DeepCopyHierarchy(const Element* root, const ElementLayout& layout,
                            ElementAllocator& alloc);

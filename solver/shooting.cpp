@@ -15,7 +15,7 @@ namespace {
 
 // SolveOptions::order_seed: a surface drawn among those with at least half the top key.
 int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot, std::vector<int>& candidates) {
-  list.CollectAtLeast(0.5 * list.TopKey(), &candidates);
+  list.CollectAtLeast(kOrderShare * list.TopKey(), &candidates);
   HRAD_CHECK(!candidates.empty());
   const uint64_t h =
       SplitMix64(static_cast<uint64_t>(seed) ^ SplitMix64(static_cast<uint64_t>(shot)));
@@ -55,12 +55,21 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
     Element* emitter = solver.root(e);
     solver.Flush(e, emitter);  // its subtree is read as the emitter
     solver.ShotReceivers(e, emitter, stats.shooting_iterations, ctx, receivers);
+    // The emitter shoots from a lazy copy of itself, as every parallel variant's workers do:
+    // where a transfer refines the emitter side, the children are scratch, freed after the
+    // shot. They would carry nothing the mesh needs (pushed polynomials, zero once the shot
+    // is done), only memory, push/pull time and element counts that the variants, which
+    // cannot keep them, would not match (issue 13).
+    Element* shooter = CopyRoot(emitter, solver.layout(e), *ctx.allocator);
+    ctx.emitter_source = emitter;
     for (int r : receivers) {
-      solver.Transfer(e, emitter, r, solver.root(r), ctx);
+      solver.Transfer(e, shooter, r, solver.root(r), ctx);
       solver.RecordIncident(r, ctx.incident);
       solver.PushPull(r, solver.root(r));
       list.Update(r, solver.UnshotPower(r, solver.root(r)));
     }
+    ctx.emitter_source = nullptr;
+    FreeHierarchy(shooter, solver.layout(e));
     solver.ClearUnshot(e, emitter);
     list.Update(e, 0);
     if (++stats.shooting_iterations % 256 == 0) list.Resum();

@@ -29,6 +29,12 @@ struct ShootingProgress {
 };
 using ProgressFn = std::function<void(const ShootingProgress&)>;
 
+// The orders a scheduler may choose without changing the work beyond what reordering
+// alone does: the next shot goes to a surface with at least this share of the largest
+// unshot power (SolveOptions::order_seed draws among those; the parallel schedulers start
+// no shot weaker than this share of one in flight).
+inline constexpr double kOrderShare = 0.5;
+
 // Runs Algorithm 1 to options().convergence on the calling thread. `progress`, if set, is
 // called about twice a second.
 SolveStats RunShooting(Solver& solver, const ProgressFn& progress = {});

@@ -26,7 +26,7 @@ struct TransferCounters {
   int64_t near_links = 0;     // of those, evaluated with the analytic near-field formula
   int64_t quick_links = 0;    // of those, whole transport below the threshold: no oracle
   int64_t rays = 0;           // visibility rays cast
-  int64_t subdivisions = 0;   // elements split (4 children each)
+  int64_t subdivisions = 0;   // mesh elements split (4 children each; receiver side)
   int64_t culled = 0;         // receivers skipped by culling
   int64_t cull_rays = 0;      // rays cast to decide it
   int64_t copied_blocks = 0;  // emitter-copy children copied from the original (lazy copy)

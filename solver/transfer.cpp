@@ -90,8 +90,8 @@ void TransferKernel::EnsureChildren(Element* e, const PatchGeometry& g,
 void TransferKernel::EnsureEmitterChildren(Element* e, const PatchGeometry& g,
                                            const ElementLayout& l) const {
   if (!e->IsLeaf()) return;
-  if (ctx_.emitter_source == nullptr) return EnsureChildren(e, g, l);
-  const Element* source = FindCounterpart(ctx_.emitter_source, g.shape, l, *e);
+  const Element* source =
+      ctx_.emitter_source != nullptr ? FindCounterpart(ctx_.emitter_source, g.shape, l, *e) : nullptr;
   if (source != nullptr && !source->IsLeaf()) {
     CopyChildren(e, *source, l, *ctx_.allocator);
     ++ctx_.counters.copied_blocks;

@@ -121,7 +121,8 @@ class TransferKernel {
   }
   void EnsureChildren(Element* e, const PatchGeometry& g, const ElementLayout& l) const;
   // The emitter side: a lazy copy takes its source's children where the source has them
-  // (copy on demand), else creates them by push; only the original's children are mesh.
+  // (copy on demand), else creates them by push. Every solve shoots from a copy (lazy or
+  // deep), so these children are scratch: not mesh, not counted by the element budget.
   void EnsureEmitterChildren(Element* e, const PatchGeometry& g, const ElementLayout& l) const;
   // The emitter element has finer detail below it: its own children, or (lazy copy) its
   // source's, which its unshot energy still records.

@@ -1,6 +1,7 @@
 // One test body for every registered variant and every mechanism setting, at 1, 2, 4 and 8
 // threads (oversubscribed on small machines): the per-surface radiosity agrees with the
-// sequential answer, closed scenes keep their energy, and no run deadlocks (a watchdog
+// sequential answer, the mesh is the sequential one (element and link counts), closed
+// scenes keep their energy, and no run deadlocks (a watchdog
 // fails the test instead of hanging). The same body runs every other scheduler and the
 // library arenas (mimalloc, jemalloc) on the small scenes ("Schedulers/...").
 #include <gtest/gtest.h>
@@ -205,6 +206,66 @@ const Outcome& Reference(const std::string& scene_name) {
                                              "sequential", VariantOptions{}, "reference");
 }
 
+// The same work (issue 13): a run that shoots in the sequential order (one worker under the
+// paper's scheduler, or the element variant, which parallelises inside each transfer) makes
+// the sequential mesh: element and link counts within 1 %. A reordered run refines each
+// shot by a different unshot radiosity; its counts are held to the spread that reordering
+// the sequential solver alone gives (SolveOptions::order_seed 1-3), widened by what
+// concurrent shots add. Measured at 2-8 threads on the 2-core VM: on the office (388
+// surfaces) elements stay within 0.1 % of sequential and links within 2.4 %; in the closed
+// box (12 surfaces), where up to 8 surfaces shoot at once, each before the others' light
+// reaches it, a run takes up to 46 % more, smaller shots and ends up to 12 % coarser, links
+// up to 6 % more. The fixed mesh is fixed in any order: elements within 1 %.
+bool SameOrder(const Case& c) {
+  return c.scheduler == "paper" && (c.threads == 1 || c.variant == "element");
+}
+
+struct WorkRange {
+  int64_t min_elements, max_elements, min_links, max_links;
+};
+
+const WorkRange& OrderSpread(const std::string& scene_name) {
+  static std::map<std::string, WorkRange> cache;
+  auto it = cache.find(scene_name);
+  if (it != cache.end()) return it->second;
+  const VariantStats& ref = Reference(scene_name).stats;
+  WorkRange range{ref.solve.elements, ref.solve.elements, ref.solve.counters.links,
+                  ref.solve.counters.links};
+  for (int seed : {1, 2, 3}) {
+    SolveOptions so = OptionsFor(scene_name);
+    so.order_seed = seed;
+    const Outcome o = RunWithWatchdog(SceneNamed(scene_name), so, "sequential", VariantOptions{},
+                                      "reference, order seed " + std::to_string(seed));
+    range.min_elements = std::min(range.min_elements, o.stats.solve.elements);
+    range.max_elements = std::max(range.max_elements, o.stats.solve.elements);
+    range.min_links = std::min(range.min_links, o.stats.solve.counters.links);
+    range.max_links = std::max(range.max_links, o.stats.solve.counters.links);
+  }
+  return cache[scene_name] = range;
+}
+
+void ExpectSameWork(const Case& c, const std::string& scene_name, const Outcome& got,
+                    const Outcome& ref) {
+  const double elements = got.stats.solve.elements, links = got.stats.solve.counters.links;
+  const double want_elements = ref.stats.solve.elements;
+  const double want_links = ref.stats.solve.counters.links;
+  const std::string what = scene_name + ", " + std::to_string(got.stats.solve.shooting_iterations) +
+                           " shots against " + std::to_string(ref.stats.solve.shooting_iterations);
+  if (SameOrder(c) || scene_name == "office_fixed_mesh") {
+    EXPECT_NEAR(elements, want_elements, 0.01 * want_elements) << what << ": elements";
+    if (SameOrder(c)) {
+      EXPECT_NEAR(links, want_links, 0.01 * want_links) << what << ": links";
+    }
+    return;
+  }
+  const WorkRange& r = OrderSpread(scene_name);
+  const double element_band = scene_name == "office" ? 0.01 : 0.15, link_band = 0.07;
+  EXPECT_GE(elements, r.min_elements - element_band * want_elements) << what << ": elements";
+  EXPECT_LE(elements, r.max_elements + element_band * want_elements) << what << ": elements";
+  EXPECT_GE(links, r.min_links - link_band * want_links) << what << ": links";
+  EXPECT_LE(links, r.max_links + link_band * want_links) << what << ": links";
+}
+
 class EveryVariant : public ::testing::TestWithParam<Case> {};
 
 TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
@@ -233,6 +294,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
         RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.scheduler + "/" + c.mech.name);
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
+    ExpectSameWork(c, scene_name, got, ref);
     if (scene_name == "office") {
       ExpectOfficeAgrees(got, ref);
       continue;

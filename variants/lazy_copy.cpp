@@ -1,8 +1,6 @@
 // Emitter copies.
 #include "variants/lazy_copy.h"
 
-#include <cstring>
-
 namespace hrad {
 
 Element* EmitterCopy::For(int patch, int64_t shot, const Element* source, TransferContext& ctx,
@@ -14,10 +12,7 @@ Element* EmitterCopy::For(int patch, int64_t shot, const Element* source, Transf
     const ElementLayout& l = core_.layout(patch);
     ++stats.copies;
     if (lazy_) {
-      root_ = static_cast<Element*>(ctx.allocator->Allocate(l.stride()));
-      std::memcpy(static_cast<void*>(root_), source, l.stride());
-      root_->children = nullptr;
-      root_->touched = 0;
+      root_ = CopyRoot(source, l, *ctx.allocator);
     } else {
       root_ = DeepCopyHierarchy(source, l, *ctx.allocator);
       stats.elements_copied += CountHierarchy(root_, l).elements - 1;

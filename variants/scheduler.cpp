@@ -22,7 +22,7 @@ int Scheduler::PickEmitter(SharedState& state, const Eligible& eligible,
   // in-flight work instead, unless there is none.
   double strongest = 0;  // keys of surfaces being shot are their power before the shot
   for (int s : shooting) strongest = std::max(strongest, state.list().Key(s));
-  if (!shooting.empty() && state.list().Key(e) < kMinShare * strongest) return -1;
+  if (!shooting.empty() && state.list().Key(e) < kOrderShare * strongest) return -1;
   return e;
 }
 

@@ -40,9 +40,11 @@ class Scheduler {
  public:
   using Eligible = std::function<bool(int)>;
 
-  // A surface is not shot while one being shot holds more than 1 / kMinShare times its
-  // unshot power: it would go before that light reached it, and be shot again later.
-  static constexpr double kMinShare = 0.25;
+  // A surface is not shot while one being shot holds more than 1 / kOrderShare times its
+  // unshot power: it would go before that light reached it, and be shot again later. The
+  // share is the sequential reorderings' (solver/shooting.h), so each choice is one a
+  // reordering could make; concurrent shots still miss each other's light, which adds
+  // shots where few surfaces shoot at once (variants_test, ExpectSameWork).
 
   virtual ~Scheduler() = default;
   virtual std::string_view Name() const = 0;
