@@ -13,7 +13,8 @@
 namespace hrad {
 namespace {
 
-// SolveOptions::order_seed: a surface drawn among those with at least half the top key.
+// SolveOptions::order_seed: a surface drawn among those with at least kOrderShare of the
+// top key.
 int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot, std::vector<int>& candidates) {
   list.CollectAtLeast(kOrderShare * list.TopKey(), &candidates);
   HRAD_CHECK(!candidates.empty());

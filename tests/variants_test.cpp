@@ -1,9 +1,9 @@
 // One test body for every registered variant and every mechanism setting, at 1, 2, 4 and 8
 // threads (oversubscribed on small machines): the per-surface radiosity agrees with the
 // sequential answer, the mesh is the sequential one (element and link counts), closed
-// scenes keep their energy, and no run deadlocks (a watchdog
-// fails the test instead of hanging). The same body runs every other scheduler and the
-// library arenas (mimalloc, jemalloc) on the small scenes ("Schedulers/...").
+// scenes keep their energy, and no run deadlocks (a watchdog fails the test instead of
+// hanging). The same body runs every other scheduler and the library arenas (mimalloc,
+// jemalloc) on the small scenes ("Schedulers/...").
 #include <gtest/gtest.h>
 
 #include <algorithm>
