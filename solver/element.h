@@ -87,6 +87,10 @@ struct ElementFrame {
   Vec3 Centroid(Shape shape) const {
     return shape == Shape::kTriangle ? Point(1.0 / 3, 1.0 / 3) : Point(0.5, 0.5);
   }
+  // Largest distance from the centroid to a point of the element: half the longer diagonal
+  // of a parallelogram; for a triangle two thirds of its longest median, at most 2/3 of the
+  // longest side.
+  double Radius(Shape shape) const { return (shape == Shape::kTriangle ? 2.0 / 3 : 0.5) * diameter; }
 };
 
 // Sum of squares of n coefficients.

@@ -4,6 +4,7 @@
 // transfer_visibility.cpp, the quadrature of a link in transfer_gather.cpp.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "solver/check.h"
 #include "solver/kernel.h"
@@ -156,12 +157,22 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
     Vec3 cr[4], ce[4];
     const int nr_c = ElementCorners(gr_.shape, ps.fr, cr);
     const int ne_c = ElementCorners(ge.shape, ps.fe, ce);
-    bool r_front = false, e_front = false;
-    for (int i = 0; i < ne_c; ++i)
-      r_front |= Dot(gr_.normal, ce[i] - ps.fr.origin) > s_.plane_tolerance_;
-    for (int i = 0; i < nr_c; ++i)
-      e_front |= Dot(ge.normal, cr[i] - ps.fe.origin) > s_.plane_tolerance_;
-    if (!r_front || !e_front) return false;
+    // How far each element reaches in front of the other's plane (largest at a corner).
+    double h_r = 0, h_e = 0;
+    for (int i = 0; i < ne_c; ++i) h_r = std::max(h_r, Dot(gr_.normal, ce[i] - ps.fr.origin));
+    for (int i = 0; i < nr_c; ++i) h_e = std::max(h_e, Dot(ge.normal, cr[i] - ps.fe.origin));
+    if (h_r <= s_.plane_tolerance_ || h_e <= s_.plane_tolerance_) return false;
+    // What the pair can carry at most: for x on r and y on e at distance R >= d, the
+    // cosines are at most h / R, so G <= min(1, h_r / d) min(1, h_e / d) / (pi d^2). Below
+    // the quick links' share of the threshold, the sliver that faces is not worth finding
+    // (descending to the smallest elements to find it was 80 % of all pairs in the SPLASH
+    // room).
+    const double d = LeastDistance(ps);
+    if (d > 0) {
+      const double g_bound =
+          std::min(1.0, h_r / d) * std::min(1.0, h_e / d) / (std::numbers::pi * d * d);
+      if (ps.delta * ps.fr.area * ps.fe.area * g_bound <= kQuickShare * threshold_) return false;
+    }
     return Split(emitter, ps, can_r, can_e, Variation{1, 1}, 0);
   }
 

@@ -138,6 +138,12 @@ class TransferKernel {
   // what those polynomials miss of the receiver's form factor seen from the emitter.
   // With visibility, of the form factor times the nodes' visibility (a partial pair).
   double EmitterDetail(PairSamples& ps, bool with_visibility = false);
+  // A lower bound on the distance between any point of the receiver element and any point
+  // of the emitter element (<= 0 when their bounding spheres meet).
+  double LeastDistance(const PairSamples& ps) const {
+    return Length(ps.fr.Centroid(gr_.shape) - ps.fe.Centroid(ps.ge->shape)) -
+           ps.fr.Radius(gr_.shape) - ps.fe.Radius(ps.ge->shape);
+  }
   // Form factors at one side's nodes; with `tests`, at its test points too.
   void SampleNearSide(PairSamples& ps, int side, bool tests) const;
   // First look at visibility (16 stratified, jittered rays), and for a partial pair the node

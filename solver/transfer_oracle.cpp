@@ -104,8 +104,7 @@ double TransferKernel::EmitterDetail(PairSamples& ps, bool with_visibility) {
     // its form factor is a spike between them (a ceiling tile seen from the wall below it,
     // the wall lit at its top by the tile's neighbour). There, bound |F - P F| by F's
     // largest possible value, A_r / (pi d^2) at the elements' least distance d, at most 1.
-    const double d = Length(ps.fr.Centroid(gr_.shape) - ps.fe.Centroid(ps.ge->shape)) -
-                     0.5 * (ps.fr.diameter + ps.fe.diameter);
+    const double d = LeastDistance(ps);
     const double cap = d > 0 ? std::min(1.0, ps.fr.area / (std::numbers::pi * d * d)) : 1.0;
     worst = std::max(worst, cap);
   }

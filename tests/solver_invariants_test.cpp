@@ -113,6 +113,37 @@ TEST(Hierarchy, RootsStayConsistentWithTheirLeaves) {
   }
 }
 
+// A receiver of which only a 1 % strip faces a far emitter: no node of the pair sees the
+// other, so refinement has to look for the strip. It should look only as far as the strip
+// can matter: to a coarse tolerance, not at all, and with at most a tenth of the threshold
+// left out; to a fine one, until the strip's light is found. (It used to descend to the
+// smallest elements whatever the tolerance: 80 % of the SPLASH room's element pairs.)
+TEST(Hierarchy, LooksForWhatFacesOnlyWhereItCanMatter) {
+  SceneBuilder sb("strip");
+  sb.AddMaterial("lamp", {0, 0, 0}, {1, 1, 1});
+  sb.AddMaterial("grey", {0.5, 0.5, 0.5}, {0, 0, 0});
+  sb.AddSurface("receiver", "grey", testing::RectZ(0, 1, 0, 1, 0, true));
+  // In the plane x = 0.99, facing +x: the receiver's strip x > 0.99 is in front of it.
+  sb.AddSurface("emitter", "lamp", {{0.99, 0, 5}, {0.99, 1, 5}, {0.99, 1, 6}, {0.99, 0, 6}});
+  const Scene scene = std::move(sb).Build();
+  auto solve = [&](double epsilon) {
+    SolveOptions o;
+    o.order = 1;
+    o.epsilon = epsilon;
+    o.cull = false;  // the rays of culling would settle it before refinement is asked
+    return testing::Solve(scene, o);
+  };
+  const testing::Solved coarse = solve(1e-3), fine = solve(1e-9);
+  const double emitted = 1.0;  // W: a 1 m^2 lamp of exitance 1
+  const double got_fine = fine.Get("receiver").radiosity[0];
+  const double got_coarse = coarse.Get("receiver").radiosity[0];
+  EXPECT_GT(got_fine, 0) << "the strip's light was never found";
+  EXPECT_LT(coarse.stats.elements, fine.stats.elements);
+  EXPECT_LE(coarse.stats.elements, 5);
+  // Radiosity of a 1 m^2 receiver of reflectance 0.5: its power is 0.5 of what it received.
+  EXPECT_LE(std::abs(got_coarse - got_fine) / 0.5, 0.1 * 1e-3 * emitted);
+}
+
 TEST(Hierarchy, FindLeafReturnsTheLeafContainingThePoint) {
   SolveOptions o;
   o.epsilon = 1e-4;
