@@ -2,8 +2,42 @@
 #include "solver/kernel.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace hrad {
+namespace {
+
+// atan(x) for x in [0, 1], to about 1 ulp: Cephes' rational approximation (Moshier) on
+// [0, 0.66] and atan(x) = pi/4 + atan((x - 1) / (x + 1)) above. libm's atan2 was a sixth
+// of every solve's time (it saves and restores the rounding mode on each call).
+double AtanUnit(double x) {
+  static constexpr double kP[5] = {-8.750608600031904122785e-1, -1.615753718733365076637e1,
+                                   -7.500855792314704667340e1, -1.228866684490136173410e2,
+                                   -6.485021904942025371773e1};
+  static constexpr double kQ[5] = {2.485846490142306297962e1, 1.650270098316988542046e2,
+                                   4.328810604912902668951e2, 4.853903996359136964868e2,
+                                   1.945506571482613964425e2};
+  static constexpr double kMoreBits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
+  double base = 0, extra = 0;
+  if (x > 0.66) {
+    base = std::numbers::pi / 4;
+    extra = 0.5 * kMoreBits;
+    x = (x - 1) / (x + 1);
+  }
+  const double z = x * x;
+  const double p = (((kP[0] * z + kP[1]) * z + kP[2]) * z + kP[3]) * z + kP[4];
+  const double q = ((((z + kQ[0]) * z + kQ[1]) * z + kQ[2]) * z + kQ[3]) * z + kQ[4];
+  return base + (x + x * z * p / q + extra);
+}
+
+// The angle in [0, pi] whose sine and cosine are proportional to s >= 0 and c (not both 0).
+double AngleOf(double s, double c) {
+  const double ac = std::fabs(c);
+  const double a = s <= ac ? AtanUnit(s / ac) : std::numbers::pi / 2 - AtanUnit(ac / s);
+  return c < 0 ? std::numbers::pi - a : a;
+}
+
+}  // namespace
 
 double PointPolygonFormFactor(const Vec3& x, const Vec3& nx, const Vec3* vertices, int n,
                               const Vec3& pn) {
@@ -29,7 +63,7 @@ double PointPolygonFormFactor(const Vec3& x, const Vec3& nx, const Vec3* vertice
     const Vec3 c = Cross(a, b);
     const double sin_theta = Length(c);
     if (sin_theta > 1e-15) {
-      const double theta = std::atan2(sin_theta, Dot(a, b));
+      const double theta = AngleOf(sin_theta, Dot(a, b));
       sum += theta * Dot(nx, c) / sin_theta;
     }
     a = b;
