@@ -9,6 +9,8 @@ draws, each where the data exist (otherwise it says why and skips it):
              queue, with the ideal line; simulated entries as labelled dashed curves
   fig5_1b    the paper's cumulated times: complete = P*T_P, lock, corrected = complete - lock
   locks      lock wait per lock class, and idle time, per parallel configuration
+  account    where the time went: threads x wall split into set-up, phases (transfer,
+             receivers, push/pull, copy, lure merge, scheduling), lock wait, idle, barrier
   schedulers time, shots, lock and idle time, answer deviation per scheduler and thread count
   arena      element memory in use / reserved per arena and thread count
   cache      data-cache hit rates, measured (PAPI) or simulated (cachegrind, hatched)
@@ -131,11 +133,22 @@ def fig5_1a(measured, simulated, out, wrote):
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         top = max(p[0] for pts in list(meas.values()) + list(sim.values()) for p in pts)
         ax.plot([1, top], [1, top], color="black", linestyle=":", linewidth=1, label="ideal")
-        for (variant, queue), pts in sorted(meas.items(), key=lambda kv: str(kv[0])):
+        ranged = False
+        for i, ((variant, queue), pts) in enumerate(sorted(meas.items(), key=lambda kv: str(kv[0]))):
             naive = queue == "naive"
             ax.plot([p[0] for p in pts], [p[1] for p in pts], color=colour(variant),
                     marker="s" if naive else "o", linestyle="-", alpha=0.55 if naive else 1.0,
                     label=f"{variant}, {'naive (first version)' if naive else 'optimized'} queue")
+            # The range over runs: the same sequential median against this point's slowest
+            # and fastest run (offset sideways so that the bars do not hide each other).
+            for t, v, c in pts:
+                med, lo, hi = (num(c, "wall_seconds", k) for k in ("median", "max", "min"))
+                if med and lo and hi and lo > hi:
+                    x = t + 0.02 * (i - len(meas) / 2)
+                    ax.errorbar([x], [v], yerr=[[v - v * med / lo], [v * med / hi - v]],
+                                color=colour(variant), alpha=0.55 if naive else 1.0,
+                                capsize=2, linewidth=0.8)
+                    ranged = True
             for t, v, c in pts:
                 if c.get("speedup_note"):
                     ax.annotate("*", (t, v), textcoords="offset points", xytext=(4, 4))
@@ -146,7 +159,9 @@ def fig5_1a(measured, simulated, out, wrote):
         ax.set_xlabel("threads")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_ylabel("speed-up against sequential")
-        ax.set_title(f"Fig. 5.1a: speed-up, {scene}")
+        ax.set_title(f"Fig. 5.1a: speed-up, {scene}" +
+                     ("\n(medians; bars: slowest to fastest run against the sequential median)"
+                      if ranged else ""), fontsize=10 if ranged else None)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
         if any(c.get("speedup_note") for pts in meas.values() for _, _, c in pts):
@@ -229,6 +244,45 @@ def locks(measured, out, wrote):
     ax2.set_xticks(range(len(cfgs)))
     ax2.set_xticklabels(labels, rotation=60, ha="right", fontsize=7)
     save(fig, out, "locks", wrote)
+
+
+ACCOUNT_ORDER = ["setup", "startup", "phase/transfer", "phase/receivers", "phase/push_pull",
+                 "phase/copy", "phase/lure_merge", "phase/scheduling", "lock_wait", "idle_task",
+                 "final_barrier", "wrap_up"]
+
+
+def account(measured, out, wrote):
+    """Where the time went: each configuration's threads x wall split into its buckets."""
+    cfgs = [c for c in measured if isinstance(c.get("accounting"), dict) and
+            num(c, "accounting", "threads_x_wall")]
+    if not cfgs:
+        skip("account", "no run with a time account (hrad solve's \"accounting\")")
+        return
+    scenes = scenes_of(cfgs)
+    labels = [short(c) + (f"\n{c['scene']}" if len(scenes) > 1 else "") for c in cfgs]
+    fig, ax = plt.subplots(figsize=(max(6, 0.55 * len(cfgs) + 3), 5))
+    bottom = [0.0] * len(cfgs)
+    for name in ACCOUNT_ORDER:
+        vals = []
+        for c in cfgs:
+            a = c["accounting"]
+            if name == "lock_wait":
+                v = sum(x for k, x in a.items() if k.startswith("lock_wait/") and
+                        isinstance(x, (int, float)))
+            else:
+                v = num(c, "accounting", name) or 0.0
+            vals.append(100.0 * v / num(c, "accounting", "threads_x_wall"))
+        if not any(vals):
+            continue
+        ax.bar(range(len(cfgs)), vals, bottom=bottom, label=name.replace("phase/", ""))
+        bottom = [b + v for b, v in zip(bottom, vals)]
+    ax.axhline(100, color="black", linewidth=0.8, linestyle=":")
+    ax.set_ylabel("% of threads x wall (medians over runs)")
+    ax.set_title("Where the time went (measured; the rest, up to 100 %, unaccounted)")
+    ax.set_xticks(range(len(cfgs)))
+    ax.set_xticklabels(labels, rotation=60, ha="right", fontsize=7)
+    ax.legend(fontsize=7, bbox_to_anchor=(1.01, 1), loc="upper left")
+    save(fig, out, "account", wrote)
 
 
 def schedulers(measured, out, wrote):
@@ -342,6 +396,7 @@ def main():
     fig5_1a(measured, simulated, out, wrote)
     fig5_1b(measured, simulated, out, wrote)
     locks(measured, out, wrote)
+    account(measured, out, wrote)
     schedulers(measured, out, wrote)
     arena(measured, out, wrote)
     cache(measured, out, wrote)

@@ -11,6 +11,7 @@ add_library(hrad_bench STATIC
   output_file.cpp
   papi_counters.cpp
   result_json.cpp
+  time_account_report.cpp
   sweep_command.cpp
   sweep_config.cpp
   sweep_plan.cpp

@@ -18,6 +18,7 @@
 #include "bench/output_file.h"
 #include "bench/papi_counters.h"
 #include "bench/result_json.h"
+#include "bench/time_account_report.h"
 #include "variants/arena.h"
 #include "bench/sweep_command.h"
 #include "variants/registry.h"
@@ -46,6 +47,7 @@ struct SolveArgs {
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
   int width = 640, height = 480, samples = 2;
   bool quiet = false;
+  bool verbose = false;
 };
 
 // Progress lines on stderr for work that runs over a second.
@@ -203,6 +205,7 @@ int RunSolve(SolveArgs a) {
                  stats.convergence, stats.wall_seconds, static_cast<long long>(stats.elements),
                  static_cast<long long>(stats.leaves),
                  static_cast<long long>(stats.counters.rays));
+  if (a.verbose && !a.quiet) PrintTimeAccount(stderr, AccountTime(vstats, CyclesPerSecond()));
   if (stats.stopped_at_max_shots)
     std::fprintf(stderr, "hrad: warning: stopped at --max-shots before the convergence target\n");
   if (stats.element_budget_reached)
@@ -288,6 +291,8 @@ int Main(int argc, char** argv) {
   cmd_solve->add_option("--samples", solve.samples, "PNG samples per pixel and axis")
       ->capture_default_str();
   cmd_solve->add_flag("-q,--quiet", solve.quiet, "No progress or summary on stderr");
+  cmd_solve->add_flag("-v,--verbose", solve.verbose,
+                      "After the summary, where the time went (threads x wall, by phase)");
 
   app.add_subcommand("scenes", "List the built-in scenes and their parameters");
   SweepArgs sweep;

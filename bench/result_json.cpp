@@ -3,6 +3,7 @@
 
 #include <sys/resource.h>
 
+#include "bench/time_account_report.h"
 #include "bench/topology.h"
 
 namespace hrad {
@@ -114,8 +115,11 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
     const WorkerCounters& w = vstats.workers[i];
     uint64_t wait = 0;
     for (const LockCounters& l : w.locks) wait += l.wait_cycles;
+    nlohmann::json phases = nlohmann::json::object();
+    for (int k = 0; k < kPhases; ++k) phases[PhaseName(static_cast<Phase>(k))] = w.phase_cycles[k];
     threads.push_back({{"worker", i},
                        {"busy_cycles", w.busy_cycles},
+                       {"phase_cycles", phases},
                        {"idle_task_cycles", w.idle_task_cycles},
                        {"idle_barrier_cycles", w.idle_barrier_cycles},
                        {"lock_wait_cycles", wait},
@@ -124,6 +128,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                        {"pu", i < run.pinned.size() ? run.pinned[i] : -1}});
   }
   j["threads"] = threads;
+  j["accounting"] = TimeAccountJson(AccountTime(vstats, hz));
   {
     uint64_t tasks = 0, steals = 0, idle = 0;
     int ran = 0;

@@ -35,6 +35,9 @@ struct RunMetrics {
   bool papi = false;
   // class -> wait seconds, hold seconds, acquisitions, contended
   std::map<std::string, std::array<double, 4>> locks;
+  // The run's time account (its "accounting"), flattened: bucket -> seconds summed over the
+  // workers ("phase/transfer", "lock_wait/receiver", "setup", ...), and unaccounted_share.
+  std::map<std::string, double> account;
 };
 
 RunMetrics Metrics(const json& r) {
@@ -66,6 +69,18 @@ RunMetrics Metrics(const json& r) {
       m.idle_task += t.value("idle_task_cycles", 0.0) / hz;
       m.idle_barrier += t.value("idle_barrier_cycles", 0.0) / hz;
       m.busy += t.value("busy_cycles", 0.0) / hz;
+    }
+  }
+  if (r.contains("accounting") && r["accounting"].is_object()) {
+    const auto bucket = [](std::string key) {
+      if (key.ends_with("_seconds")) key.resize(key.size() - 8);
+      return key;
+    };
+    for (const auto& [key, value] : r["accounting"].items()) {
+      if (value.is_number()) m.account[bucket(key)] = value.get<double>();
+      if (value.is_object())  // phase_seconds, lock_wait_seconds: per phase, per lock class
+        for (const auto& [sub, v] : value.items())
+          if (v.is_number()) m.account[bucket(key) + "/" + sub] = v.get<double>();
     }
   }
   if (r.contains("papi") && r["papi"].value("available", false)) {
@@ -285,6 +300,14 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
                       {"contended", field(3)}};
       }
     c["locks"] = locks;
+    json account = json::object();
+    if (!m.empty())
+      for (const auto& [bucket, unused] : m.front().account)
+        account[bucket] = Value(MedianOf(m, [&, name = bucket](const RunMetrics& r) {
+          const auto it = r.account.find(name);
+          return it == r.account.end() ? kNaN : it->second;
+        }));
+    c["accounting"] = account;
     c["shots"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.shots; }));
     c["elements"] = Value(g.median_elements);
     c["leaves"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.leaves; }));
@@ -321,6 +344,11 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
              "complete = threads * median wall; lock = median over runs of the summed lock "
              "waits (locks[].wait_cycles / cycles_per_second); corrected = complete - lock"},
             {"idle_task_seconds", "median over runs of the workers' summed idle-for-tasks time"},
+            {"accounting",
+             "medians over runs of each run's time account (result JSON \"accounting\"): "
+             "seconds summed over the workers per bucket (phase/..., lock_wait/..., setup, "
+             "startup, idle_task, final_barrier, wrap_up), threads_x_wall, accounted and "
+             "unaccounted_share"},
             {"answer_deviation",
              "as analysis/compare_surfaces.py, against the sequential "
              "reference's first run; worst over this configuration's runs"}}},

@@ -6,6 +6,7 @@
 
 #include "solver/hash.h"
 #include "solver/solver.h"
+#include "solver/sync.h"
 
 namespace hrad {
 namespace {
@@ -34,6 +35,7 @@ constexpr double kDilation = 0.1;
 
 void Solver::ShotReceivers(int emitter, const Element* emitter_root, int64_t shot,
                            TransferContext& ctx, std::vector<int>& receivers) const {
+  const PhaseScope phase(Phase::kReceivers);
   receivers.clear();
   const int n = patch_count();
   const bool cull = options_.cull && effects_.visibility;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "solver/check.h"
+#include "solver/sync.h"
 
 namespace hrad {
 
@@ -215,6 +216,7 @@ void PushPullRec(Element* e, const double* down, const ElementLayout& l) {
 
 void Solver::PushPull(int patch, Element* root) const {
   if (!root->touched) return;
+  const PhaseScope phase(Phase::kPushPull);
   const ElementLayout& l = layout(patch);
   const int m = kChannels * l.count();
   float* pending = &pending_[static_cast<size_t>(patch) * kChannels * kMaxBasis];
@@ -258,6 +260,8 @@ bool Solver::TakePending(int patch, int count, double* down) const {
 void Solver::Flush(int patch, Element* root) const {
   // The root already holds the pending radiosity; pushing it down and pulling back leaves
   // the root as it is and brings its subtree up to date.
+  if (!has_pending_[patch]) return;
+  const PhaseScope phase(Phase::kPushPull);
   const ElementLayout& l = layout(patch);
   double down[kChannels * kMaxBasis];
   if (TakePending(patch, kChannels * l.count(), down)) PushPullRec(root, down, l);

@@ -1,4 +1,4 @@
-// Lock class names, the per-thread counter slot and TSC calibration.
+// Lock class and phase names, the per-thread counter slot and TSC calibration.
 #include "solver/sync.h"
 
 #include <chrono>
@@ -19,6 +19,19 @@ const char* LockClassName(LockClass c) {
     case LockClass::kTaskDeque: return "task_deque";
     case LockClass::kEmitterSelection: return "emitter_selection";
     case LockClass::kCount: break;
+  }
+  return "?";
+}
+
+const char* PhaseName(Phase p) {
+  switch (p) {
+    case Phase::kScheduling: return "scheduling";
+    case Phase::kReceivers: return "receivers";
+    case Phase::kCopy: return "copy";
+    case Phase::kTransfer: return "transfer";
+    case Phase::kLureMerge: return "lure_merge";
+    case Phase::kPushPull: return "push_pull";
+    case Phase::kCount: break;
   }
   return "?";
 }

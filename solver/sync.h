@@ -54,21 +54,87 @@ struct LockCounters {
   }
 };
 
+// What a worker is doing when it is neither waiting on a lock nor idle. Each of its cycles
+// from start to stop is charged to exactly one phase (the innermost PhaseScope's), one lock
+// class's wait, or idle: the accounting of variants/time_account.h.
+enum class Phase : uint8_t {
+  kScheduling,  // the task loop itself: choosing emitters, queue bookkeeping, the rest
+  kReceivers,   // finding a shot's receivers (culling's rays)
+  kCopy,        // emitter copies: made, made independent, freed
+  kTransfer,    // refining and gathering transfers, into the receiver or a lure
+  kLureMerge,   // merging lures into their receiver, weighing pending ones
+  kPushPull,    // push/pull of a receiver's hierarchy and its sorted-list key
+  kCount
+};
+inline constexpr int kPhases = static_cast<int>(Phase::kCount);
+const char* PhaseName(Phase p);
+
 // One worker's counters: locks by class, and where its time went.
 struct alignas(64) WorkerCounters {
   std::array<LockCounters, kLockClasses> locks{};
-  uint64_t idle_task_cycles = 0;     // waiting for a task
-  uint64_t idle_barrier_cycles = 0;  // waiting at the final barrier
-  uint64_t busy_cycles = 0;          // from start to stop, minus idle
+  std::array<uint64_t, kPhases> phase_cycles{};  // exclusive of lock waits and idle
+  uint64_t idle_task_cycles = 0;                 // waiting for a task
+  uint64_t idle_barrier_cycles = 0;              // waiting at the final barrier
+  uint64_t busy_cycles = 0;                      // from start to stop, minus idle
   uint64_t tasks = 0;                // units of work taken: transfers, or shots (emitter level)
   uint64_t steals = 0;               // of those, taken from another worker's deque
   uint64_t start_cycles = 0, stop_cycles = 0;
+
+  // The phase clock. Waits (lock waits, idle) are added to their counters once they end,
+  // always inside one phase: an interval's phase gets the interval minus the waits added
+  // during it.
+  uint64_t LockWaitCycles() const {
+    uint64_t w = 0;
+    for (const LockCounters& l : locks) w += l.wait_cycles;
+    return w;
+  }
+  uint64_t WaitCycles() const { return idle_task_cycles + LockWaitCycles(); }
+  // Starts (or, after a stretch outside the run, resumes) the clock in the base phase.
+  void StartClock(uint64_t now) {
+    phase_ = Phase::kScheduling;
+    phase_since_ = now;
+    waits_at_since_ = WaitCycles();
+  }
+  // Charges the interval since the last switch to the current phase and makes `next`
+  // current; returns the phase it left.
+  Phase SwitchPhase(Phase next, uint64_t now = ReadCycles()) {
+    const uint64_t waits = WaitCycles();
+    const uint64_t span = now - phase_since_, waited = waits - waits_at_since_;
+    phase_cycles[static_cast<int>(phase_)] += span > waited ? span - waited : 0;
+    phase_since_ = now;
+    waits_at_since_ = waits;
+    const Phase previous = phase_;
+    phase_ = next;
+    return previous;
+  }
+
+ private:
+  Phase phase_ = Phase::kScheduling;
+  uint64_t phase_since_ = 0, waits_at_since_ = 0;
 };
 
 // The counters the calling thread records into; a thread without a slot (not a worker of
 // a measured run) records nothing. Set by the variants' worker start-up.
 WorkerCounters* CurrentWorkerCounters();
 void SetCurrentWorkerCounters(WorkerCounters* counters);
+
+// Charges the calling worker's cycles to `p` for the scope's lifetime (nested scopes take
+// over and give back). Outside a measured worker it does nothing.
+class PhaseScope {
+ public:
+  explicit PhaseScope(Phase p) : w_(CurrentWorkerCounters()) {
+    if (w_ != nullptr) previous_ = w_->SwitchPhase(p);
+  }
+  ~PhaseScope() {
+    if (w_ != nullptr) w_->SwitchPhase(previous_);
+  }
+  PhaseScope(const PhaseScope&) = delete;
+  PhaseScope& operator=(const PhaseScope&) = delete;
+
+ private:
+  WorkerCounters* w_;
+  Phase previous_ = Phase::kScheduling;
+};
 
 // A std::mutex that counts, for its class, into the calling worker's slot.
 class InstrumentedMutex {
@@ -112,6 +178,17 @@ class InstrumentedMutex {
   LockClass class_;
   uint64_t acquired_at_ = 0;  // written only by the holder
 };
+
+// Waits on a condition variable for work, as idle time: the wait alone, less the wait to
+// re-lock the mutex on waking (which the mutex's lock class counts).
+template <class ConditionVariable, class Lock>
+void WaitForWork(ConditionVariable& cv, Lock& lock, WorkerCounters& w) {
+  const uint64_t locks_before = w.LockWaitCycles();
+  const uint64_t t0 = ReadCycles();
+  cv.wait(lock);
+  const uint64_t span = ReadCycles() - t0, relock = w.LockWaitCycles() - locks_before;
+  w.idle_task_cycles += span > relock ? span - relock : 0;
+}
 
 // Cycles per second of the TSC, measured once against the steady clock (~20 ms).
 double CyclesPerSecond();

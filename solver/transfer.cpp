@@ -8,6 +8,7 @@
 
 #include "solver/check.h"
 #include "solver/kernel.h"
+#include "solver/sync.h"
 #include "solver/transfer_kernel.h"
 
 namespace hrad {
@@ -314,6 +315,7 @@ bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e,
 
 void Solver::Transfer(int emitter, Element* emitter_root, int receiver, Element* receiver_root,
                       TransferContext& ctx) const {
+  const PhaseScope phase(Phase::kTransfer);
   HRAD_CHECK(ctx.allocator != nullptr);
   ctx.incident = {0, 0, 0};
   ++ctx.counters.transfers;
@@ -324,6 +326,7 @@ void Solver::Transfer(int emitter, Element* emitter_root, int receiver, Element*
 std::vector<Solver::ElementPair> Solver::ExpandTransfer(int emitter, Element* emitter_root,
                                                         int receiver, Element* receiver_root,
                                                         TransferContext& ctx, int min_tasks) const {
+  const PhaseScope phase(Phase::kTransfer);
   HRAD_CHECK(ctx.allocator != nullptr);
   ++ctx.counters.transfers;
   std::vector<ElementPair> frontier = {{receiver_root, emitter_root}}, next, tasks;
@@ -341,6 +344,7 @@ std::vector<Solver::ElementPair> Solver::ExpandTransfer(int emitter, Element* em
 
 void Solver::RefinePair(int emitter, int receiver, const ElementPair& pair,
                         TransferContext& ctx) const {
+  const PhaseScope phase(Phase::kTransfer);
   TransferKernel kernel(*this, receiver, ctx);
   kernel.Refine(emitter, pair.receiver, pair.emitter);
 }

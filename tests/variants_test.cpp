@@ -17,6 +17,7 @@
 #include "scenes/builtin.h"
 #include "tests/test_scenes.h"
 #include "variants/registry.h"
+#include "variants/time_account.h"
 
 namespace hrad {
 namespace {
@@ -266,6 +267,20 @@ void ExpectSameWork(const Case& c, const std::string& scene_name, const Outcome&
   EXPECT_LE(links, r.max_links + link_band * want_links) << what << ": links";
 }
 
+// Every cycle of threads x wall is in one bucket of the run's time account (within 2 %: the
+// buckets are read on the TSC, the wall on the steady clock), and the work shows where it
+// was done.
+void ExpectTimeAddsUp(const VariantStats& stats, const std::string& label) {
+  const TimeAccount a = AccountTime(stats, CyclesPerSecond());
+  EXPECT_EQ(a.threads, static_cast<int>(stats.workers.size())) << label;
+  EXPECT_LE(std::fabs(a.UnaccountedShare()), 0.02)
+      << label << ": accounted " << a.Accounted() << " of " << a.ThreadWallCycles() << " cycles";
+  if (stats.solve.shooting_iterations > 0) {
+    EXPECT_GT(a.phases[static_cast<int>(Phase::kTransfer)], 0u) << label;
+    EXPECT_GT(a.phases[static_cast<int>(Phase::kReceivers)], 0u) << label;
+  }
+}
+
 class EveryVariant : public ::testing::TestWithParam<Case> {};
 
 TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
@@ -295,6 +310,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
     ExpectSameWork(c, scene_name, got, ref);
+    ExpectTimeAddsUp(got.stats, scene_name + " " + c.variant + "/" + c.scheduler);
     if (scene_name == "office") {
       ExpectOfficeAgrees(got, ref);
       continue;
@@ -393,6 +409,74 @@ TEST(Schedulers, ReportLocksTasksAndIdleTime) {
     if (s == "stealing" || s == "tbb") {
       EXPECT_GT(lock(o, LockClass::kEmitterSelection), 0u) << s;
       EXPECT_EQ(lock(o, LockClass::kTaskManager), 0u) << s;
+    }
+  }
+}
+
+TEST(TimeAccount, SplitsThreadsTimesWallIntoItsBuckets) {
+  // Two workers over a 1000-cycle run at 1000 cycles per second: set-up until the first
+  // start (100), worker 1 starts 50 later, worker 0 stops last (900), then wrap-up.
+  VariantStats s;
+  s.begin_cycles = 5000;
+  s.end_cycles = 6000;
+  s.solve.wall_seconds = 1.0;
+  s.workers.resize(2);
+  s.workers[0].start_cycles = 5100;
+  s.workers[0].stop_cycles = 5900;
+  s.workers[1].start_cycles = 5150;
+  s.workers[1].stop_cycles = 5800;
+  s.workers[0].phase_cycles[static_cast<int>(Phase::kTransfer)] = 500;
+  s.workers[0].locks[static_cast<int>(LockClass::kReceiver)].wait_cycles = 200;
+  s.workers[0].idle_task_cycles = 100;
+  s.workers[1].phase_cycles[static_cast<int>(Phase::kPushPull)] = 600;
+  s.workers[1].idle_task_cycles = 50;
+  const TimeAccount a = AccountTime(s, 1000.0);
+  EXPECT_EQ(a.threads, 2);
+  EXPECT_EQ(a.setup, 200u);          // 2 x (5100 - 5000)
+  EXPECT_EQ(a.startup, 50u);         // worker 1
+  EXPECT_EQ(a.final_barrier, 100u);  // worker 1, 5800 -> 5900
+  EXPECT_EQ(a.wrap_up, 200u);        // 2 x (6000 - 5900)
+  EXPECT_EQ(a.phases[static_cast<int>(Phase::kTransfer)], 500u);
+  EXPECT_EQ(a.lock_wait[static_cast<int>(LockClass::kReceiver)], 200u);
+  EXPECT_EQ(a.idle_task, 150u);
+  EXPECT_EQ(a.Accounted(), 2000u);
+  EXPECT_DOUBLE_EQ(a.ThreadWallCycles(), 2000.0);
+  EXPECT_DOUBLE_EQ(a.UnaccountedShare(), 0.0);
+  s.workers[1].idle_task_cycles = 0;  // 50 cycles of worker 1 in no bucket
+  EXPECT_DOUBLE_EQ(AccountTime(s, 1000.0).UnaccountedShare(), 0.025);
+}
+
+TEST(TimeAccount, ThePhaseClockChargesEachIntervalOnceAndLeavesWaitsOut) {
+  WorkerCounters w;
+  w.StartClock(1000);
+  w.SwitchPhase(Phase::kTransfer, 1100);                              // 100 of scheduling
+  w.locks[static_cast<int>(LockClass::kReceiver)].wait_cycles += 30;  // a wait in the transfer
+  const Phase outer = w.SwitchPhase(Phase::kPushPull, 1300);          // 200 - 30 of transfer
+  EXPECT_EQ(outer, Phase::kTransfer);
+  w.idle_task_cycles += 40;                 // an idle wait in push/pull
+  w.SwitchPhase(outer, 1400);               // 100 - 40 of push/pull
+  w.SwitchPhase(Phase::kScheduling, 1450);  // 50 more of transfer
+  EXPECT_EQ(w.phase_cycles[static_cast<int>(Phase::kScheduling)], 100u);
+  EXPECT_EQ(w.phase_cycles[static_cast<int>(Phase::kTransfer)], 220u);
+  EXPECT_EQ(w.phase_cycles[static_cast<int>(Phase::kPushPull)], 60u);
+  uint64_t sum = w.WaitCycles();
+  for (uint64_t p : w.phase_cycles) sum += p;
+  EXPECT_EQ(sum, 450u);  // 1000 -> 1450, every cycle once
+}
+
+TEST(TimeAccount, EveryVariantAddsUpAndShowsItsPhases) {
+  SolveOptions so;
+  so.epsilon = 1e-3;
+  for (const std::string& v : VariantRegistry::Names()) {
+    VariantOptions vo;
+    vo.threads = v == "sequential" ? 1 : 2;
+    const Outcome o = RunWithWatchdog(MakeBuiltinScene("cornell"), so, v, vo, v);
+    ExpectTimeAddsUp(o.stats, v);
+    const TimeAccount a = AccountTime(o.stats, CyclesPerSecond());
+    EXPECT_GT(a.phases[static_cast<int>(Phase::kPushPull)], 0u) << v;
+    if (v != "sequential") {
+      EXPECT_GT(a.setup, 0u) << v;  // the initial shot and the sorted list, before the workers
+      EXPECT_GT(a.phases[static_cast<int>(Phase::kCopy)], 0u) << v;  // the emitter copies
     }
   }
 }

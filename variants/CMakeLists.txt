@@ -36,6 +36,7 @@ add_library(hrad_variants OBJECT
   stealing_scheduler.cpp
   task_manager.cpp
   tbb_scheduler.cpp
+  time_account.cpp
   transfer_level.cpp
   worker_pool.cpp
 )

@@ -16,13 +16,13 @@ class ElementLevel final : public Variant {
   std::string_view Name() const override { return "element"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
     MakeScheduler(options, Name());  // transfers in sequential order: the paper's alone
-    const auto start = std::chrono::steady_clock::now();
+    const RunStart start;
     InitializeCore(core);
     SharedState state(core, options);
     Arenas arenas = Arenas::Make(options.arena, options.threads);
     std::vector<Worker> workers = MakeWorkers(core, options, arenas.per_worker);
     std::vector<WorkerCounters> counters;
-    ProgressClock clock(start);
+    ProgressClock clock(start.time);
     const int n = options.threads;
 
     // Shared between the phases of one transfer; written by worker 0 between barriers.
@@ -89,10 +89,10 @@ class ElementLevel final : public Variant {
 
     RunWorkers(workers, counters, probe, [&](Worker& w) {
       for (;;) {
-        const uint64_t t0 = ReadCycles();
         if (w.id == 0) advance(w);
+        const uint64_t t0 = ReadCycles();
         phase.arrive_and_wait();  // the transfer is ready (or the run is over)
-        w.counters->idle_task_cycles += w.id == 0 ? 0 : ReadCycles() - t0;
+        w.counters->idle_task_cycles += ReadCycles() - t0;
         if (done) return;
         w.ctx.incident = {0, 0, 0};
         Element* copy = w.copy->For(emitter, shot, core.root(emitter), w.ctx, w.copies);

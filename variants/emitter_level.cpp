@@ -18,13 +18,13 @@ class EmitterLevel final : public Variant {
   std::string_view Name() const override { return "emitter"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
     const std::unique_ptr<Scheduler> scheduler = MakeScheduler(options, Name());
-    const auto start = std::chrono::steady_clock::now();
+    const RunStart start;
     InitializeCore(core);
     SharedState state(core, options);
     Arenas arenas = Arenas::Make(options.arena, options.threads);
     std::vector<Worker> workers = MakeWorkers(core, options, arenas.per_worker);
     std::vector<WorkerCounters> counters;
-    ProgressClock clock(start);
+    ProgressClock clock(start.time);
 
     InstrumentedMutex select_lock(LockClass::kTaskManager);
     std::condition_variable_any wake;
@@ -40,7 +40,6 @@ class EmitterLevel final : public Variant {
         int64_t shot = 0;
         {
           std::unique_lock<InstrumentedMutex> lock(select_lock);
-          uint64_t idle_since = 0;
           for (;;) {
             if (!stopping && (state.Convergence() >= core.options().convergence ||
                               shots >= core.options().max_shots))
@@ -62,10 +61,8 @@ class EmitterLevel final : public Variant {
               break;
             }
             if (stopping) break;
-            if (!idle_since) idle_since = ReadCycles();
-            wake.wait(lock);
+            WaitForWork(wake, lock, *w.counters);
           }
-          if (idle_since) w.counters->idle_task_cycles += ReadCycles() - idle_since;
           if (e < 0) return;
           state.BeginEmitter(e);
           shooting.push_back(e);

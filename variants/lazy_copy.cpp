@@ -6,6 +6,7 @@ namespace hrad {
 Element* EmitterCopy::For(int patch, int64_t shot, const Element* source, TransferContext& ctx,
                           CopyStats& stats) {
   if (shot != shot_ || patch != patch_) {
+    const PhaseScope phase(Phase::kCopy);
     Reset();
     patch_ = patch;
     shot_ = shot;
@@ -24,6 +25,7 @@ Element* EmitterCopy::For(int patch, int64_t shot, const Element* source, Transf
 
 void EmitterCopy::MakeIndependent(const Element* source, TransferContext& ctx,
                                   CopyStats& stats) {
+  const PhaseScope phase(Phase::kCopy);
   const int patch = patch_;
   const int64_t shot = shot_;
   const ElementLayout& l = core_.layout(patch);
@@ -36,6 +38,7 @@ void EmitterCopy::MakeIndependent(const Element* source, TransferContext& ctx,
 }
 
 void EmitterCopy::Reset() {
+  const PhaseScope phase(Phase::kCopy);
   if (root_ != nullptr) FreeHierarchy(root_, core_.layout(patch_));
   root_ = nullptr;
   patch_ = -1;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "solver/sync.h"
+
 namespace hrad {
 namespace {
 
@@ -28,6 +30,7 @@ bool MergeInto(Element* dst, Element* src, Shape shape, const ElementLayout& l,
 }  // namespace
 
 double LurePower(const Solver& core, const Lure& lure) {
+  const PhaseScope phase(Phase::kLureMerge);
   const ElementLayout& l = core.layout(lure.patch);
   const PatchGeometry& g = core.geometry(lure.patch);
   double power = 0;
@@ -52,6 +55,7 @@ Lure MakeLure(const Solver& core, int patch, ElementAllocator& alloc) {
 }
 
 void MergeLure(Solver& core, Lure& lure, ElementAllocator& alloc) {
+  const PhaseScope phase(Phase::kLureMerge);
   const ElementLayout& l = core.layout(lure.patch);
   MergeInto(core.root(lure.patch), lure.root, core.geometry(lure.patch).shape, l, alloc);
   core.RecordIncident(lure.patch, lure.incident);

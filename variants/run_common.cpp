@@ -21,7 +21,7 @@ void InitializeCore(Solver& core) {
 
 VariantStats FinishRun(SharedState& state, std::vector<Worker>& workers,
                        std::vector<WorkerCounters>& counters, Arenas& arenas, int64_t shots,
-                       std::chrono::steady_clock::time_point start) {
+                       const RunStart& start) {
   state.MergeRemaining(workers[0]);
   state.core().FlushAll();
   state.list().Resum();
@@ -40,8 +40,10 @@ VariantStats FinishRun(SharedState& state, std::vector<Worker>& workers,
   stats.memory += state.core().allocator().Stats();
   for (auto& a : arenas.owned) state.core().AdoptAllocator(std::move(a));
   arenas.owned.clear();
+  stats.begin_cycles = start.cycles;
+  stats.end_cycles = ReadCycles();
   stats.solve.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start.time).count();
   return stats;
 }
 

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <chrono>
-
 #include <memory>
 #include <string_view>
 
@@ -17,6 +16,12 @@ namespace hrad {
 // schedule this variant.
 std::unique_ptr<Scheduler> MakeScheduler(const VariantOptions& options, std::string_view variant);
 
+// The instant a run starts, on both clocks.
+struct RunStart {
+  std::chrono::steady_clock::time_point time = std::chrono::steady_clock::now();
+  uint64_t cycles = ReadCycles();
+};
+
 // Direct light and emission (single-threaded, on the core's own allocator).
 void InitializeCore(Solver& core);
 
@@ -24,7 +29,7 @@ void InitializeCore(Solver& core);
 // the arenas to the core, which keeps them as long as its hierarchies.
 VariantStats FinishRun(SharedState& state, std::vector<Worker>& workers,
                        std::vector<WorkerCounters>& counters, Arenas& arenas, int64_t shots,
-                       std::chrono::steady_clock::time_point start);
+                       const RunStart& start);
 
 // Progress to the probe at most twice a second, from whichever worker gets there.
 class ProgressClock {

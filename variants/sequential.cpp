@@ -19,8 +19,12 @@ class Sequential final : public Variant {
     SetCurrentWorkerCounters(&w);
     probe.OnWorkerStart(0);
     w.start_cycles = ReadCycles();
+    w.StartClock(w.start_cycles);
     stats.solve = RunShooting(core, [&](const ShootingProgress& p) { probe.OnProgress(p); });
     w.stop_cycles = ReadCycles();
+    w.SwitchPhase(Phase::kScheduling, w.stop_cycles);
+    stats.begin_cycles = w.start_cycles;
+    stats.end_cycles = w.stop_cycles;
     w.busy_cycles = w.stop_cycles - w.start_cycles;
     probe.OnWorkerStop(0);
     SetCurrentWorkerCounters(nullptr);

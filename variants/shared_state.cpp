@@ -164,8 +164,11 @@ void SharedState::ReleaseReceiver(int receiver, Worker& w) {
       MergeLure(core_, l, *w.ctx.allocator);
       ++w.lures.merged_pending;
     }
-    core_.PushPull(receiver, core_.root(receiver));
-    list_.Update(receiver, core_.UnshotPower(receiver, core_.root(receiver)));
+    {
+      const PhaseScope phase(Phase::kPushPull);
+      core_.PushPull(receiver, core_.root(receiver));
+      list_.Update(receiver, core_.UnshotPower(receiver, core_.root(receiver)));
+    }
     // After the key has them: the total never misses them in between.
     for (double p : powers) AtomicAdd(pending_power_, -p);
     s.lock.unlock();

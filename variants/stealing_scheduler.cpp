@@ -31,7 +31,6 @@ class StealingTasks {
 
   // As TaskManager::Next: the next transfer for this worker, false once the run is over.
   bool Next(Worker& w, Task* task) {
-    uint64_t idle_since = 0;
     for (;;) {
       const uint64_t seen = version_.load();
       // Refill, as the paper's task manager does, unless another worker is choosing now.
@@ -39,10 +38,7 @@ class StealingTasks {
         std::unique_lock<InstrumentedMutex> lock(select_lock_, std::try_to_lock);
         if (lock.owns_lock() && !stopping_.load()) SelectEmitterLocked(w, lock);
       }
-      if (Pop(w, task) || Steal(w, task)) {
-        if (idle_since) w.counters->idle_task_cycles += ReadCycles() - idle_since;
-        return true;
-      }
+      if (Pop(w, task) || Steal(w, task)) return true;
       std::unique_lock<InstrumentedMutex> lock(select_lock_);
       if (!stopping_.load() && queued_.load() < n_ && SelectEmitterLocked(w, lock)) continue;
       if (version_.load() != seen) continue;  // transfers pushed or released since we looked
@@ -57,11 +53,9 @@ class StealingTasks {
         stopping_ = true;
         ++version_;
         wake_.notify_all();
-        if (idle_since) w.counters->idle_task_cycles += ReadCycles() - idle_since;
         return false;
       }
-      if (!idle_since) idle_since = ReadCycles();
-      wake_.wait(lock);
+      WaitForWork(wake_, lock, *w.counters);
     }
   }
 

@@ -61,12 +61,10 @@ bool TaskManager::SelectEmitterLocked(Worker& w, std::unique_lock<InstrumentedMu
 
 bool TaskManager::Next(Worker& w, Task* task) {
   std::unique_lock<InstrumentedMutex> lock(lock_);
-  uint64_t idle_since = 0;
   auto take = [&](std::deque<Task>::iterator it) {
     *task = *it;
     queue_.erase(it);
     ++in_flight_;
-    if (idle_since) w.counters->idle_task_cycles += ReadCycles() - idle_since;
     return true;
   };
   for (;;) {
@@ -86,11 +84,9 @@ bool TaskManager::Next(Worker& w, Task* task) {
       // Converged, out of budget, or no surface left with unshot power.
       stopping_ = true;
       wake_.notify_all();
-      if (idle_since) w.counters->idle_task_cycles += ReadCycles() - idle_since;
       return false;
     }
-    if (!idle_since) idle_since = ReadCycles();
-    wake_.wait(lock);
+    WaitForWork(wake_, lock, *w.counters);
   }
 }
 

@@ -63,14 +63,15 @@ class TbbRun {
       }
     });
     observer.observe(false);
-    const uint64_t end = ReadCycles();
+    uint64_t last = start_;  // the last worker's stop: what follows is wrap-up
+    for (const Slot& s : slots_) last = std::max(last, s.last_end);
     for (int i = 0; i < n_; ++i) {
       WorkerCounters& c = run_.counters[i];
       const Slot& s = slots_[i];
       c.start_cycles = start_;
       c.stop_cycles = s.last_end ? s.last_end : start_;
       c.busy_cycles = s.busy;
-      c.idle_barrier_cycles = end - c.stop_cycles;
+      c.idle_barrier_cycles = last - c.stop_cycles;
       const uint64_t span = c.stop_cycles - c.start_cycles;
       c.idle_task_cycles = span > s.busy ? span - s.busy : 0;
       run_.workers[i].copy->Reset();
@@ -111,10 +112,12 @@ class TbbRun {
     Worker& w = run_.workers[tbb::this_task_arena::current_thread_index()];
     SetCurrentWorkerCounters(w.counters);
     entered_at_ = ReadCycles();  // thread-local below
+    w.counters->StartClock(entered_at_);
     return w;
   }
   void Leave(Worker& w) {
     const uint64_t now = ReadCycles();
+    w.counters->SwitchPhase(Phase::kScheduling, now);
     Slot& s = slots_[w.id];
     s.busy += now - entered_at_;
     s.last_end = now;

@@ -12,13 +12,13 @@ class TransferLevel final : public Variant {
   std::string_view Name() const override { return "transfer"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
     const std::unique_ptr<Scheduler> scheduler = MakeScheduler(options, Name());
-    const auto start = std::chrono::steady_clock::now();
+    const RunStart start;
     InitializeCore(core);
     SharedState state(core, options);
     Arenas arenas = Arenas::Make(options.arena, options.threads);
     std::vector<Worker> workers = MakeWorkers(core, options, arenas.per_worker);
     std::vector<WorkerCounters> counters;
-    ProgressClock clock(start);
+    ProgressClock clock(start.time);
     SchedulerStats scheduled;
     TransferRun run{state, workers, counters, probe, clock, scheduled};
     const int64_t shots = scheduler->RunTransfers(run);

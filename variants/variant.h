@@ -69,6 +69,9 @@ struct VariantStats {
   LureStats lures;
   CopyStats copies;
   SchedulerStats scheduler;
+  // The run's first and last instants on the TSC (wall_seconds is the same span on the
+  // steady clock): with the workers' start and stop, what variants/time_account.h splits.
+  uint64_t begin_cycles = 0, end_cycles = 0;
 };
 
 class Variant {

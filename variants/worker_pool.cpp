@@ -28,9 +28,12 @@ void RunWorkers(std::vector<Worker>& workers, std::vector<WorkerCounters>& count
       SetCurrentWorkerCounters(w.counters);
       probe.OnWorkerStart(w.id);
       w.counters->start_cycles = ReadCycles();
+      w.counters->StartClock(w.counters->start_cycles);
       body(w);
-      w.counters->stop_cycles = ReadCycles();
       w.copy->Reset();
+      const uint64_t stop = ReadCycles();
+      w.counters->SwitchPhase(Phase::kScheduling, stop);
+      w.counters->stop_cycles = stop;
       probe.OnWorkerStop(w.id);
       SetCurrentWorkerCounters(nullptr);
     });
