@@ -262,7 +262,8 @@ def account(measured, out, wrote):
     labels = [short(c) + (f"\n{c['scene']}" if len(scenes) > 1 else "") for c in cfgs]
     fig, ax = plt.subplots(figsize=(max(6, 0.55 * len(cfgs) + 3), 5))
     bottom = [0.0] * len(cfgs)
-    for name in ACCOUNT_ORDER:
+    palette = plt.get_cmap("tab20").colors
+    for k, name in enumerate(ACCOUNT_ORDER):
         vals = []
         for c in cfgs:
             a = c["accounting"]
@@ -274,11 +275,14 @@ def account(measured, out, wrote):
             vals.append(100.0 * v / num(c, "accounting", "threads_x_wall"))
         if not any(vals):
             continue
-        ax.bar(range(len(cfgs)), vals, bottom=bottom, label=name.replace("phase/", ""))
+        ax.bar(range(len(cfgs)), vals, bottom=bottom, label=name.replace("phase/", ""),
+               color=palette[(2 * k) % 20 if k < 10 else (2 * k - 19) % 20])
         bottom = [b + v for b, v in zip(bottom, vals)]
     ax.axhline(100, color="black", linewidth=0.8, linestyle=":")
-    ax.set_ylabel("% of threads x wall (medians over runs)")
-    ax.set_title("Where the time went (measured; the rest, up to 100 %, unaccounted)")
+    ax.set_ylabel("% of threads x wall")
+    ax.set_title("Where the time went (measured): each bucket's median over runs, so a bar of\n"
+                 "several runs need not add up to 100 %; one run's does, within its unaccounted share",
+                 fontsize=10)
     ax.set_xticks(range(len(cfgs)))
     ax.set_xticklabels(labels, rotation=60, ha="right", fontsize=7)
     ax.legend(fontsize=7, bbox_to_anchor=(1.01, 1), loc="upper left")
