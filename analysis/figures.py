@@ -47,7 +47,7 @@ def load(directory):
     except (OSError, ValueError, KeyError, TypeError) as err:
         sys.exit(f"figures: {path}: not a sweep summary ({err})")
     simulated = [c for c in configs if c.get("simulated")]
-    measured = [c for c in configs if not c.get("simulated")]
+    measured = [dict(c, scene=scene_label(c, configs)) for c in configs if not c.get("simulated")]
     for extra in sorted(glob.glob(os.path.join(directory, "simulated", "*.json"))):
         try:
             with open(extra) as f:
@@ -58,6 +58,17 @@ def load(directory):
         entries = data.get("configurations", []) if isinstance(data, dict) else data
         simulated += [dict(e, simulated=True) for e in entries if isinstance(e, dict)]
     return summary, measured, simulated
+
+
+def scene_label(c, configs):
+    """The scene's name (a file's without folder and extension), with the solve settings that
+    tell it apart where one scene is swept under several: each gets its own figures."""
+    scene = str(c.get("scene"))
+    name = os.path.splitext(os.path.basename(scene))[0] if scene.endswith(".json") else scene
+    solves = [x.get("solve") or {} for x in configs if x.get("scene") == c.get("scene")]
+    mine = c.get("solve") or {}
+    differ = sorted(k for k in set().union(*solves) if any(x.get(k) != mine.get(k) for x in solves))
+    return name + "".join(f" {k}={mine.get(k)}" for k in differ)
 
 
 def num(c, *keys):
@@ -96,7 +107,7 @@ def scenes_of(configs):
 def suffix(scene, scenes):
     if len(scenes) <= 1:
         return ""
-    return "-" + "".join(ch if ch.isalnum() or ch in "-." else "_" for ch in str(scene))
+    return "-" + "".join(ch if ch.isalnum() or ch in "-." else "_" for ch in str(scene).replace(" ", "-"))
 
 
 def label_of(c):
