@@ -4,12 +4,17 @@ add_library(hrad_bench STATIC
   accuracy_error.cpp
   answer_deviation.cpp
   cachegrind.cpp
+  calibration.cpp
   child_process.cpp
   harness_probe.cpp
   machine_load.cpp
   mesh_export.cpp
   output_file.cpp
   papi_counters.cpp
+  regression_cases.cpp
+  regression_command.cpp
+  regression_compare.cpp
+  regression_measure.cpp
   result_json.cpp
   time_account_report.cpp
   sweep_command.cpp

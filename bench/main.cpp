@@ -20,6 +20,7 @@
 #include "bench/result_json.h"
 #include "bench/time_account_report.h"
 #include "variants/arena.h"
+#include "bench/regression_command.h"
 #include "bench/sweep_command.h"
 #include "variants/registry.h"
 #include "scenes/builtin.h"
@@ -298,6 +299,9 @@ int Main(int argc, char** argv) {
   SweepArgs sweep;
   CLI::App* cmd_sweep = AddSweepCommand(app, &sweep);
 
+  RegressArgs regress;
+  CLI::App* cmd_regress = AddRegressCommand(app, &regress);
+
   AccuracyArgs accuracy;
   CLI::App* cmd_accuracy = app.add_subcommand(
       "accuracy", "Error against the exact answer or a converged reference, versus time, over "
@@ -346,6 +350,7 @@ int Main(int argc, char** argv) {
     if (cmd_solve->parsed()) return RunSolve(solve);
     if (cmd_accuracy->parsed()) return RunAccuracy(accuracy);
     if (cmd_sweep->parsed()) return RunSweepCommand(sweep);
+    if (cmd_regress->parsed()) return RunRegressCommand(regress);
     return RunScenes();
   } catch (const SceneError& e) {
     std::fprintf(stderr, "hrad: error: %s\n", e.what());

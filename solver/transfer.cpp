@@ -4,6 +4,7 @@
 // transfer_visibility.cpp, the quadrature of a link in transfer_gather.cpp.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "solver/check.h"
@@ -27,6 +28,18 @@ constexpr double kDetailShare = 1e-4;
 double MissBound(int m) {
   if (m <= 0) return 1;
   return std::pow(static_cast<double>(m) / (m + 1), m) / (m + 1);
+}
+
+// A deliberate slowdown, set only by the regression check's test
+// (HRAD_TEST_EXTRA_KERNEL_WORK=N): N more samplings of the kernel at every element pair,
+// their values discarded, so the answer and every work counter stay the same and only the
+// instruction count grows. 0 (no extra work) when unset.
+int TestExtraKernelWork() {
+  static const int n = [] {
+    const char* v = std::getenv("HRAD_TEST_EXTRA_KERNEL_WORK");
+    return v != nullptr ? std::clamp(std::atoi(v), 0, 100) : 0;
+  }();
+  return n;
 }
 
 RuleTable MakeTable(Shape shape, int order) {
@@ -137,6 +150,12 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
       ps.g[p * ps.Q + q] = k;
       ps.gmax = std::max(ps.gmax, k);
     }
+  for (int rep = 0; rep < TestExtraKernelWork(); ++rep) {  // the regression check's own test
+    double sink = 0;
+    for (int p = 0; p < ps.P; ++p)
+      for (int q = 0; q < ps.Q; ++q) sink += PointKernel(ps.xs[p], gr_.normal, ps.ys[q], ge.normal, s_.r2_min_);
+    asm volatile("" : : "g"(sink) : "memory");
+  }
   const double dist = Length(ps.fr.Centroid(gr_.shape) - ps.fe.Centroid(ge.shape));
   ps.near = dist < ps.fr.diameter + ps.fe.diameter;
   if (ps.near) {

@@ -71,4 +71,10 @@ hrad_add_test(sweep_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(sweep_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(sweep_cli_test hrad)
 hrad_add_test(figures_test nlohmann_json::nlohmann_json)
+
+# bench/: the regression check (its rules, and the command end to end with a slowdown).
+hrad_add_test(regression_compare_test hrad_bench hrad_variants)
+hrad_add_test(regression_cli_test nlohmann_json::nlohmann_json)
+target_compile_definitions(regression_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
+add_dependencies(regression_cli_test hrad)
 target_compile_definitions(figures_test PRIVATE HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

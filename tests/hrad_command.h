@@ -14,8 +14,9 @@ struct CommandRun {
   std::string output;  // stdout and stderr
 };
 
-inline CommandRun Hrad(const std::string& args) {
-  const std::string cmd = std::string(HRAD_BINARY) + " " + args + " 2>&1";
+// `env`: assignments put before the command ("NAME=value ...").
+inline CommandRun Hrad(const std::string& args, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(HRAD_BINARY) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];

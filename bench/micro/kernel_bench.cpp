@@ -28,6 +28,10 @@ void BM_LinkPerElementPair(benchmark::State& state) {
 }
 BENCHMARK(BM_LinkPerElementPair)->ArgsProduct({{1, 2, 3}, {0, 1}})->ArgNames({"order", "near"});
 
+// The regression check's copy (bench/regression/cases.json): a fixed iteration count, so
+// that its instruction count under cachegrind is the same from run to run.
+BENCHMARK(BM_LinkPerElementPair)->Name("fixed/link")->Args({2, 1})->Iterations(20000);
+
 // A refined transfer: the whole hierarchical refinement of one surface pair.
 void BM_RefinedTransfer(benchmark::State& state) {
   SolveOptions o;
@@ -45,6 +49,10 @@ void BM_RefinedTransfer(benchmark::State& state) {
   state.SetItemsProcessed(ctx.counters.element_pairs);
 }
 BENCHMARK(BM_RefinedTransfer)->DenseRange(1, 3)->ArgName("order");
+
+// The regression check's copy (bench/regression/cases.json): a fixed iteration count, so
+// that its instruction count under cachegrind is the same from run to run.
+BENCHMARK(BM_RefinedTransfer)->Name("fixed/refined_transfer")->Arg(2)->Iterations(20);
 
 }  // namespace
 }  // namespace hrad

@@ -38,5 +38,9 @@ void BM_PushPull(benchmark::State& state) {
 }
 BENCHMARK(BM_PushPull)->DenseRange(1, 3)->ArgName("order");
 
+// The regression check's copy (bench/regression/cases.json): a fixed iteration count, so
+// that its instruction count under cachegrind is the same from run to run.
+BENCHMARK(BM_PushPull)->Name("fixed/push_pull")->Arg(2)->Iterations(200);
+
 }  // namespace
 }  // namespace hrad

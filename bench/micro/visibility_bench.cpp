@@ -42,5 +42,9 @@ void BM_VisibilityRays(benchmark::State& state) {
 }
 BENCHMARK(BM_VisibilityRays)->Arg(1)->Arg(16)->Arg(81)->ArgName("batch");
 
+// The regression check's copy (bench/regression/cases.json): a fixed iteration count, so
+// that its instruction count under cachegrind is the same from run to run.
+BENCHMARK(BM_VisibilityRays)->Name("fixed/visibility_rays")->Arg(16)->Iterations(20000);
+
 }  // namespace
 }  // namespace hrad
