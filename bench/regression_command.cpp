@@ -93,6 +93,8 @@ CLI::App* AddRegressCommand(CLI::App& app, RegressArgs* a) {
   cmd->add_option("--subject", a->subject, "Its subject line (history)");
   cmd->add_option("--only", a->only, "Only these cases (comma-separated)")->delimiter(',');
   cmd->add_flag("--no-instructions", a->no_instructions, "Skip every cachegrind run");
+  cmd->add_flag("--no-micro", a->no_micro,
+                "Leave out the micro kernels (an old commit's build has none)");
   cmd->add_option("--hrad", a->hrad,
                   "The hrad binary whose solves are measured (default: this one)");
   cmd->add_option("--micro", a->micro, "The hrad_micro binary (default: beside the measured hrad)");
@@ -102,9 +104,10 @@ CLI::App* AddRegressCommand(CLI::App& app, RegressArgs* a) {
 
 int RunRegressCommand(const RegressArgs& args) {
   try {
-    if (args.baseline.empty() && args.write_baseline.empty())
+    if (args.baseline.empty() && args.write_baseline.empty() && args.history.empty())
       throw RegressUsage(
-          "give --baseline FILE to compare with, or --write-baseline FILE to write one");
+          "give --baseline FILE to compare with, --write-baseline FILE to write one, or --history "
+          "FILE");
     if (!args.write_baseline.empty() && args.reason.empty())
       throw RegressUsage("--write-baseline needs --reason TEXT: why the baseline changes");
     if (!args.history.empty() && args.commit.empty())
@@ -113,6 +116,14 @@ int RunRegressCommand(const RegressArgs& args) {
     for (const std::string& n : args.only)
       if (cases.Find(n) == nullptr)
         throw RegressUsage("--only: no case '" + n + "' in " + args.cases);
+    std::vector<std::string> only = args.only;
+    if (args.no_micro) {  // every case but the micro kernels (of those --only names)
+      if (only.empty())
+        for (const RegressionCase& c : cases.cases) only.push_back(c.name);
+      std::erase_if(only,
+                    [&](const std::string& n) { return cases.Find(n)->kind == CaseKind::kMicro; });
+      if (only.empty()) throw RegressUsage("--no-micro leaves no case to measure");
+    }
     json baseline;
     if (!args.baseline.empty()) {
       const std::optional<json> b = ReadJsonFile(args.baseline);
@@ -123,13 +134,15 @@ int RunRegressCommand(const RegressArgs& args) {
     fs::create_directories(args.out);
     RegressionSetup setup;
     setup.hrad = args.hrad.empty() ? SelfExecutable() : fs::absolute(args.hrad).string();
-    setup.micro = args.micro.empty() ? DefaultMicro(setup.hrad) : fs::absolute(args.micro).string();
+    if (!args.no_micro)
+      setup.micro =
+          args.micro.empty() ? DefaultMicro(setup.hrad) : fs::absolute(args.micro).string();
     setup.cachegrind = FindCachegrind();
     setup.instructions = !args.no_instructions;
     setup.work_dir = (fs::path(args.out) / "tmp").string();
     fs::create_directories(setup.work_dir);
-    setup.micro_json = (fs::path(args.out) / "micro.json").string();
-    setup.only = args.only;
+    if (!args.no_micro) setup.micro_json = (fs::path(args.out) / "micro.json").string();
+    setup.only = only;
     setup.quiet = args.quiet;
     json m = MeasureRegression(cases, setup);
     if (!args.commit.empty()) m["commit"] = args.commit;
@@ -139,7 +152,7 @@ int RunRegressCommand(const RegressArgs& args) {
     int status = 0;
     if (!args.baseline.empty()) {
       json base = baseline;
-      if (!args.only.empty())  // cases left out on purpose are not missing
+      if (!only.empty())  // cases left out on purpose are not missing
         for (auto it = base["cases"].begin(); it != base["cases"].end();)
           it = m["cases"].contains(it.key()) ? std::next(it) : base["cases"].erase(it);
       const RegressionReport report = CompareRegression(base, m, cases.rules);

@@ -14,7 +14,7 @@ struct RegressArgs {
   std::string cases, out, baseline, write_baseline, reason, history, commit, commit_date, subject;
   std::string hrad, micro;
   std::vector<std::string> only;
-  bool no_instructions = false, quiet = false;
+  bool no_instructions = false, no_micro = false, quiet = false;
 };
 
 CLI::App* AddRegressCommand(CLI::App& app, RegressArgs* args);
