@@ -77,4 +77,14 @@ hrad_add_test(regression_compare_test hrad_bench hrad_variants)
 hrad_add_test(regression_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(regression_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(regression_cli_test hrad)
+
+# The regression check itself (README, "Regression tracking"): the fixed set against the
+# committed baseline. Labelled `regression` and run alone: scripts/test runs it after every
+# other test (`ctest -LE regression`, then `ctest -L regression`); its report is printed and
+# written to build/<preset>/regress/report.md.
+add_test(NAME regression_check
+         COMMAND hrad regress ${PROJECT_SOURCE_DIR}/bench/regression/cases.json
+                 --out ${CMAKE_BINARY_DIR}/regress
+                 --baseline ${PROJECT_SOURCE_DIR}/results/baseline/regression.json)
+set_tests_properties(regression_check PROPERTIES LABELS regression RUN_SERIAL TRUE TIMEOUT 1200)
 target_compile_definitions(figures_test PRIVATE HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -116,4 +116,37 @@ TEST(Figures, MissingDataSkipsFiguresWithAMessage) {
   EXPECT_NE(Figures(dir / "nowhere", &bad), "0");
 }
 
+
+// analysis/history.py on a hand-made history: the figure in PNG and SVG, a broken line
+// refused with its line number.
+TEST(Figures, HistoryOverCommits) {
+  if (!HaveMatplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
+  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_figures_test_history";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream h(dir / "regression.jsonl");
+    for (int i = 0; i < 3; ++i)
+      h << json{{"commit", "c" + std::to_string(i)},
+                {"commit_date", "2026-12-2" + std::to_string(i)},
+                {"machine", "m"},
+                {"cases",
+                 {{"seq", {{"instructions", 1e9 * (1 + 0.1 * i)}, {"elements", 100}, {"normalized_time", 2.0}}},
+                  {"par-2", {{"normalized_time", 1.1}, {"speedup", 1.8}}},
+                  {"broken", {{"error", "exit status 2"}}}}}}
+                  .dump()
+        << "\n";
+  }
+  std::string output;
+  const std::string cmd = "/usr/bin/python3 " HRAD_SOURCE_DIR "/analysis/history.py ";
+  ASSERT_EQ(::Run(cmd + (dir / "regression.jsonl").string() + " --out " + (dir / "fig").string(), &output), 0)
+      << output;
+  EXPECT_GT(fs::file_size(dir / "fig" / "history.png"), 10000u);
+  EXPECT_GT(fs::file_size(dir / "fig" / "history.svg"), 10000u);
+  std::ofstream(dir / "regression.jsonl", std::ios::app) << "{not json\n";
+  std::string bad;
+  EXPECT_NE(::Run(cmd + (dir / "regression.jsonl").string() + " --out " + (dir / "fig").string(), &bad), 0);
+  EXPECT_NE(bad.find("regression.jsonl:4: not a JSON line"), std::string::npos) << bad;
+}
+
 }  // namespace

@@ -6,6 +6,7 @@
 // beside this one, so its times are judged by a ratio of 100: here only the deterministic
 // signals are under test.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -24,7 +25,8 @@ using nlohmann::json;
 class RegressCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(::testing::TempDir()) / "hrad_regression_cli_test";
+    // CTest runs each test in its own process, two at a time: each writes its own baseline.
+    dir_ = fs::path(::testing::TempDir()) / ("hrad_regression_cli_test." + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "cases.json") << R"({
@@ -40,6 +42,8 @@ class RegressCommand : public ::testing::Test {
     baseline_run_ = Hrad("regress " + Cases() + " --out " + Out("write") + " --write-baseline " +
                          Baseline() + " --reason 'the test writes its own'");
   }
+
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
 
   static std::string Cases() { return (dir_ / "cases.json").string(); }
   static std::string Baseline() { return (dir_ / "baseline" / "regression.json").string(); }
