@@ -1,9 +1,18 @@
-// Element-level parallelism (the paper's section 3.2, third granularity): transfers run one
-// at a time in sequential order, and all workers cooperate inside each one over element
-// pairs. Worker 0 expands the top of the transfer's refinement into disjoint receiver
-// subtrees; every worker then refines some of them from its own copy of the emitter.
+// Element-level parallelism (the paper's section 3.2, third granularity): shots run one at a
+// time, in the sequential order, and all workers cooperate inside each shot. Its transfers
+// are independent (each has its own receiver; the emitter's unshot radiosity is cleared only
+// after the shot), so workers take them from a shared index, largest expected first, and
+// run each whole; a transfer whose expected cost exceeds a fair share of the work the shot
+// still has (it would finish last, with the others idle) is split instead: its top of
+// refinement is expanded into disjoint receiver subtrees, which go to a pool every worker
+// drains, and the worker that finishes its last subtree finishes the receiver. The expected
+// cost of a transfer is the element pairs measured on the last transfer into that receiver.
+#include <algorithm>
 #include <atomic>
 #include <barrier>
+#include <memory>
+#include <numeric>
+#include <thread>
 
 #include "variants/registry.h"
 #include "variants/run_common.h"
@@ -11,11 +20,26 @@
 namespace hrad {
 namespace {
 
+// A split transfer: what its subtrees gathered and how many are still running.
+struct SplitTransfer {
+  int receiver = -1;
+  int64_t left = 0;       // subtrees not finished, under `lock`
+  int64_t pairs = 0;      // element pairs refined, under `lock`
+  Rgb incident{0, 0, 0};  // under `lock`
+  InstrumentedMutex lock{LockClass::kReceiver};
+};
+
+// One receiver subtree of a split transfer.
+struct Piece {
+  Element* receiver_element;
+  SplitTransfer* transfer;
+};
+
 class ElementLevel final : public Variant {
  public:
   std::string_view Name() const override { return "element"; }
   VariantStats Solve(Solver& core, const VariantOptions& options, Probe& probe) override {
-    MakeScheduler(options, Name());  // transfers in sequential order: the paper's alone
+    MakeScheduler(options, Name());  // shots in sequential order: the paper's alone
     const RunStart start;
     InitializeCore(core);
     SharedState state(core, options);
@@ -25,82 +49,165 @@ class ElementLevel final : public Variant {
     ProgressClock clock(start.time);
     const int n = options.threads;
 
-    // Shared between the phases of one transfer; written by worker 0 between barriers.
-    std::vector<Solver::ElementPair> pairs;
-    std::atomic<size_t> next_pair{0};
-    int emitter = -1, receiver = -1;
+    // One shot's state, written by worker 0 between the barriers.
+    int emitter = -1;
     int64_t shot = -1, shots = 0;
     bool done = false;
-    std::vector<int> receivers;
-    size_t next_receiver = 0;
+    std::vector<int> receivers;     // largest expected cost first
+    std::vector<int64_t> expected;  // per receiver of the shot
+    std::atomic<size_t> next_receiver{0};
+    std::atomic<int64_t> work_left{0};  // expected pairs of the receivers not taken
+    std::atomic<int> expanding{0};      // workers between taking a receiver and pooling it
+    // Element pairs of the last transfer into each surface (-1: none yet).
+    std::vector<int64_t> last_pairs(core.patch_count(), -1);
+    InstrumentedMutex pool_lock{LockClass::kTaskManager};
+    std::vector<Piece> pool;                             // under pool_lock
+    std::vector<std::unique_ptr<SplitTransfer>> splits;  // under pool_lock
     std::barrier<> phase(n);
 
-    // Worker 0's step between transfers: finish the last one, prepare the next. A transfer
-    // with too few pairs to share runs on worker 0 at once: a barrier per tiny transfer
-    // would cost more than the transfer.
-    auto finish = [&](const Rgb& incident) {
+    auto finish = [&](int receiver, const Rgb& incident, int64_t pairs) {
       core.RecordIncident(receiver, incident);
       core.PushPull(receiver, core.root(receiver));
       state.list().Update(receiver, core.UnshotPower(receiver, core.root(receiver)));
-      receiver = -1;
+      last_pairs[receiver] = pairs;  // this shot's receivers are distinct
     };
+    // Worker 0, between shots: finish the last one, choose the next and its receivers.
     auto advance = [&](Worker& w) {
-      if (receiver >= 0) {
-        Rgb incident{0, 0, 0};
-        for (Worker& x : workers)
-          for (int c = 0; c < kChannels; ++c) incident[c] += x.ctx.incident[c];
-        finish(incident);
+      if (emitter >= 0) {
+        core.ClearUnshot(emitter, core.root(emitter));
+        state.list().Update(emitter, 0);
+        emitter = -1;
       }
-      for (;;) {
-        while (next_receiver >= receivers.size()) {
-          if (emitter >= 0) {
-            core.ClearUnshot(emitter, core.root(emitter));
-            state.list().Update(emitter, 0);
-            emitter = -1;
-          }
-          if (state.Convergence() >= core.options().convergence ||
-              shots >= core.options().max_shots) {
-            done = true;
-            return;
-          }
-          emitter = state.list().Top([](int) { return true; });
-          if (emitter < 0) {
-            done = true;
-            return;
-          }
-          shot = shots++;
-          core.Flush(emitter, core.root(emitter));  // its subtree is read as the emitter
-          next_receiver = 0;
-          core.ShotReceivers(emitter, core.root(emitter), shot, w.ctx, receivers);
-          clock.Maybe(probe, state, shots);
+      splits.clear();
+      if (state.Convergence() >= core.options().convergence || shots >= core.options().max_shots) {
+        done = true;
+        return;
+      }
+      emitter = state.list().Top([](int) { return true; });
+      if (emitter < 0) {
+        done = true;
+        return;
+      }
+      shot = shots++;
+      core.Flush(emitter, core.root(emitter));  // its subtree is read as the emitter
+      core.ShotReceivers(emitter, core.root(emitter), shot, w.ctx, receivers);
+      // Expected costs: the last measured, else the mean of those measured (1 at first).
+      int64_t known = 0, sum = 0;
+      for (int r : receivers)
+        if (last_pairs[r] >= 0) ++known, sum += last_pairs[r];
+      const int64_t fallback = known > 0 ? std::max<int64_t>(1, sum / known) : 1;
+      std::vector<int64_t> cost(receivers.size());
+      for (size_t i = 0; i < receivers.size(); ++i)
+        cost[i] = last_pairs[receivers[i]] >= 0 ? std::max<int64_t>(1, last_pairs[receivers[i]])
+                                                : fallback;
+      std::vector<size_t> order(receivers.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+      std::vector<int> sorted(receivers.size());
+      expected.resize(receivers.size());
+      for (size_t i = 0; i < order.size(); ++i) {
+        sorted[i] = receivers[order[i]];
+        expected[i] = cost[order[i]];
+      }
+      receivers.swap(sorted);
+      work_left = std::accumulate(expected.begin(), expected.end(), int64_t{0});
+      next_receiver = 0;
+      clock.Maybe(probe, state, shots);
+    };
+
+    // A piece of a split transfer; the last one finishes the receiver.
+    auto run_piece = [&](Worker& w, Element* copy, const Piece& p) {
+      const int64_t pairs_before = w.ctx.counters.element_pairs;
+      w.ctx.incident = {0, 0, 0};
+      core.RefinePair(emitter, p.transfer->receiver, {p.receiver_element, copy}, w.ctx);
+      bool last;
+      {
+        std::lock_guard<InstrumentedMutex> hold(p.transfer->lock);
+        for (int c = 0; c < kChannels; ++c) p.transfer->incident[c] += w.ctx.incident[c];
+        p.transfer->pairs += w.ctx.counters.element_pairs - pairs_before;
+        last = --p.transfer->left == 0;
+      }
+      if (last) finish(p.transfer->receiver, p.transfer->incident, p.transfer->pairs);
+    };
+    // A transfer taken from the index: whole, or split into the pool. `expanding` was
+    // raised before the index was read; it is lowered once this transfer can no longer
+    // add to the pool.
+    auto run_transfer = [&](Worker& w, Element* copy, size_t i) {
+      const int receiver = receivers[i];
+      const int64_t left = work_left.fetch_sub(expected[i]);  // this one included
+      const int64_t pairs_before = w.ctx.counters.element_pairs;
+      if (n == 1 || expected[i] * n <= left) {
+        expanding.fetch_sub(1);
+        core.Transfer(emitter, copy, receiver, core.root(receiver), w.ctx);
+        finish(receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
+        return;
+      }
+      w.ctx.incident = {0, 0, 0};
+      std::vector<Solver::ElementPair> top =
+          core.ExpandTransfer(emitter, copy, receiver, core.root(receiver), w.ctx, 4 * n);
+      if (static_cast<int>(top.size()) >= 2 * n) {
+        auto split = std::make_unique<SplitTransfer>();
+        split->receiver = receiver;
+        split->left = static_cast<int64_t>(top.size());
+        split->incident = w.ctx.incident;
+        split->pairs = w.ctx.counters.element_pairs - pairs_before;
+        {
+          std::lock_guard<InstrumentedMutex> hold(pool_lock);
+          for (const Solver::ElementPair& p : top) pool.push_back({p.receiver, split.get()});
+          splits.push_back(std::move(split));
         }
-        receiver = receivers[next_receiver++];
-        // Enough pairs for every worker to have several (load balance across unequal ones).
-        pairs = core.ExpandTransfer(emitter, core.root(emitter), receiver, core.root(receiver),
-                                    w.ctx, 4 * n);
-        next_pair = 0;
-        if (static_cast<int>(pairs.size()) >= 2 * n) return;  // worth sharing
-        w.ctx.incident = {0, 0, 0};
-        Element* copy = w.copy->For(emitter, shot, core.root(emitter), w.ctx, w.copies);
-        for (const Solver::ElementPair& p : pairs) core.RefinePair(emitter, receiver, {p.receiver, copy}, w.ctx);
-        finish(w.ctx.incident);
+        expanding.fetch_sub(1);
+        return;
       }
+      expanding.fetch_sub(1);  // too few subtrees to share: run them here
+      for (const Solver::ElementPair& p : top)
+        core.RefinePair(emitter, receiver, {p.receiver, copy}, w.ctx);
+      finish(receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
+    };
+    auto take_piece = [&](Piece* p) {
+      std::lock_guard<InstrumentedMutex> hold(pool_lock);
+      if (pool.empty()) return false;
+      *p = pool.back();
+      pool.pop_back();
+      return true;
     };
 
     RunWorkers(workers, counters, probe, [&](Worker& w) {
       for (;;) {
         if (w.id == 0) advance(w);
-        const uint64_t t0 = ReadCycles();
-        phase.arrive_and_wait();  // the transfer is ready (or the run is over)
+        uint64_t t0 = ReadCycles();
+        phase.arrive_and_wait();  // the shot is ready (or the run is over)
         w.counters->idle_task_cycles += ReadCycles() - t0;
         if (done) return;
-        w.ctx.incident = {0, 0, 0};
         Element* copy = w.copy->For(emitter, shot, core.root(emitter), w.ctx, w.copies);
-        for (size_t i = next_pair++; i < pairs.size(); i = next_pair++)
-          core.RefinePair(emitter, receiver, {pairs[i].receiver, copy}, w.ctx);
-        const uint64_t t1 = ReadCycles();
-        phase.arrive_and_wait();  // every pair of this transfer is done
-        w.counters->idle_task_cycles += ReadCycles() - t1;
+        for (;;) {
+          Piece p;
+          if (take_piece(&p)) {  // split transfers first: they hold up the shot
+            ++w.counters->tasks;
+            run_piece(w, copy, p);
+            continue;
+          }
+          expanding.fetch_add(1);  // before the index, so no one stops while we may pool
+          const size_t i = next_receiver.fetch_add(1);
+          if (i < receivers.size()) {
+            ++w.counters->tasks;
+            run_transfer(w, copy, i);
+            continue;
+          }
+          expanding.fetch_sub(1);
+          if (expanding.load() == 0) {
+            std::lock_guard<InstrumentedMutex> hold(pool_lock);
+            if (pool.empty()) break;  // what is left runs on others; the barrier waits for it
+            continue;
+          }
+          t0 = ReadCycles();
+          std::this_thread::yield();  // another worker may still pool a split transfer
+          w.counters->idle_task_cycles += ReadCycles() - t0;
+        }
+        t0 = ReadCycles();
+        phase.arrive_and_wait();  // every transfer of this shot is done
+        w.counters->idle_task_cycles += ReadCycles() - t0;
       }
     });
     VariantStats stats = FinishRun(state, workers, counters, arenas, shots, start);
