@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/check.h"
 #include "solver/hash.h"
 #include "solver/solver.h"
 #include "solver/sync.h"
@@ -33,17 +34,23 @@ constexpr double kDilation = 0.1;
 
 }  // namespace
 
-void Solver::ShotReceivers(int emitter, const Element* emitter_root, int64_t shot,
+void Solver::ShotReceivers(int emitter, const Element* /*emitter_root*/, int64_t shot,
                            TransferContext& ctx, std::vector<int>& receivers) const {
-  const PhaseScope phase(Phase::kReceivers);
-  receivers.clear();
-  const int n = patch_count();
-  const bool cull = options_.cull && effects_.visibility;
-  if (!cull) {
-    for (int r = 0; r < n; ++r)
+  if (!MakeCullingRays(emitter, shot, ctx)) {
+    const PhaseScope phase(Phase::kReceivers);
+    receivers.clear();
+    for (int r = 0; r < patch_count(); ++r)
       if (CanTransfer(emitter, r)) receivers.push_back(r);
     return;
   }
+  TraceCullingRays(emitter, ctx, 0, ctx.cull_rays.size(), ctx);
+  CollectShotReceivers(emitter, ctx, receivers);
+}
+
+bool Solver::MakeCullingRays(int emitter, int64_t shot, TransferContext& ctx) const {
+  if (!(options_.cull && effects_.visibility)) return false;
+  const PhaseScope phase(Phase::kReceivers);
+  const int n = patch_count();
   const PatchGeometry& ge = geometry_[emitter];
   if (ctx.seen_stamp.size() != static_cast<size_t>(n)) {
     ctx.seen_stamp.assign(n, 0);
@@ -84,12 +91,29 @@ void Solver::ShotReceivers(int emitter, const Element* emitter_root, int64_t sho
     const Vec3 ax = nx * c + ny * s, ay = ny * c - nx * s;
     for (const auto& d : directions) rays.push_back({o, ax * d[0] + ay * d[1] + nz * d[2]});
   }
-  std::vector<int>& hits = ctx.cull_hits;
-  std::vector<float>& distance = ctx.cull_distance;
-  hits.resize(rays.size());
-  distance.resize(rays.size());
-  visibility_->FirstPatches(rays, emitter, hits.data(), distance.data());
-  ctx.counters.cull_rays += static_cast<int64_t>(rays.size());
+  ctx.cull_hits.resize(rays.size());
+  ctx.cull_distance.resize(rays.size());
+  return true;
+}
+
+void Solver::TraceCullingRays(int emitter, TransferContext& ctx, size_t begin, size_t end,
+                              TransferContext& tracer) const {
+  const PhaseScope phase(Phase::kReceivers);
+  HRAD_CHECK_LE(end, ctx.cull_rays.size());
+  if (begin >= end) return;
+  visibility_->FirstPatches(std::span<const Segment>(ctx.cull_rays.data() + begin, end - begin), emitter,
+                            ctx.cull_hits.data() + begin, ctx.cull_distance.data() + begin);
+  tracer.counters.cull_rays += static_cast<int64_t>(end - begin);
+}
+
+void Solver::CollectShotReceivers(int emitter, TransferContext& ctx, std::vector<int>& receivers) const {
+  const PhaseScope phase(Phase::kReceivers);
+  receivers.clear();
+  const int n = patch_count();
+  const PatchGeometry& ge = geometry_[emitter];
+  const std::vector<Segment>& rays = ctx.cull_rays;
+  const std::vector<int>& hits = ctx.cull_hits;
+  const std::vector<float>& distance = ctx.cull_distance;
 
   // Candidates: what the rays met, and whatever is close enough that even unseen its
   // transport could exceed the threshold: rho dP A / (pi d^2) > threshold needs the gap d

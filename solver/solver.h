@@ -115,6 +115,15 @@ class Solver {
   // walls, in other rooms) are skipped. Deterministic for a given `shot`.
   void ShotReceivers(int emitter, const Element* emitter_root, int64_t shot, TransferContext& ctx,
                      std::vector<int>& receivers) const;
+  // ShotReceivers in three steps, for variants that trace a shot's rays on several threads:
+  // MakeCullingRays builds them in ctx (false when nothing is culled: then every facing
+  // surface receives, as ShotReceivers lists them); TraceCullingRays traces rays
+  // [begin, end) of ctx's, from any thread (disjoint ranges), counting them in `tracer`;
+  // CollectShotReceivers, once all are traced, lists the receivers from ctx's hits.
+  bool MakeCullingRays(int emitter, int64_t shot, TransferContext& ctx) const;
+  void TraceCullingRays(int emitter, TransferContext& ctx, size_t begin, size_t end,
+                        TransferContext& tracer) const;
+  void CollectShotReceivers(int emitter, TransferContext& ctx, std::vector<int>& receivers) const;
   // Hierarchical transfer of the emitter hierarchy's unshot radiosity into the receiver's
   // gather accumulators; refines either side with the oracle, creating elements from
   // ctx.allocator. Sets ctx.incident to the power that arrived. Emitter and receiver

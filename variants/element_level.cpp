@@ -53,6 +53,10 @@ class ElementLevel final : public Variant {
     int emitter = -1;
     int64_t shot = -1, shots = 0;
     bool done = false;
+    // The shot's culling rays (worker 0's context holds them), traced in blocks by all.
+    constexpr size_t kRayBlock = 512;
+    bool culling = false;
+    std::atomic<size_t> next_block{0}, blocks_done{0};
     std::vector<int> receivers;     // largest expected cost first
     std::vector<int64_t> expected;  // per receiver of the shot
     std::atomic<size_t> next_receiver{0};
@@ -62,6 +66,7 @@ class ElementLevel final : public Variant {
     std::vector<int64_t> last_pairs(core.patch_count(), -1);
     InstrumentedMutex pool_lock{LockClass::kTaskManager};
     std::vector<Piece> pool;                             // under pool_lock
+    std::atomic<size_t> pooled{0};                       // pool.size(), read without the lock
     std::vector<std::unique_ptr<SplitTransfer>> splits;  // under pool_lock
     std::barrier<> phase(n);
 
@@ -90,7 +95,32 @@ class ElementLevel final : public Variant {
       }
       shot = shots++;
       core.Flush(emitter, core.root(emitter));  // its subtree is read as the emitter
-      core.ShotReceivers(emitter, core.root(emitter), shot, w.ctx, receivers);
+      culling = n > 1 && core.MakeCullingRays(emitter, shot, w.ctx);
+      next_block = 0;
+      blocks_done = 0;
+    };
+    // Every worker, once the shot's culling rays are made: trace blocks of them.
+    auto trace = [&](Worker& w) {
+      if (!culling) return;
+      TransferContext& owner = workers[0].ctx;
+      const size_t rays = owner.cull_rays.size(), blocks = (rays + kRayBlock - 1) / kRayBlock;
+      for (size_t b = next_block++; b < blocks; b = next_block++) {
+        core.TraceCullingRays(emitter, owner, b * kRayBlock, std::min(rays, (b + 1) * kRayBlock),
+                              w.ctx);
+        blocks_done.fetch_add(1, std::memory_order_release);
+      }
+    };
+    // Worker 0, once every block is traced: the shot's receivers, largest expected first.
+    auto plan = [&](Worker& w) {
+      if (culling) {
+        const size_t blocks = (w.ctx.cull_rays.size() + kRayBlock - 1) / kRayBlock;
+        const uint64_t t0 = ReadCycles();
+        while (blocks_done.load(std::memory_order_acquire) < blocks) std::this_thread::yield();
+        w.counters->idle_task_cycles += ReadCycles() - t0;
+        core.CollectShotReceivers(emitter, w.ctx, receivers);
+      } else {
+        core.ShotReceivers(emitter, core.root(emitter), shot, w.ctx, receivers);
+      }
       // Expected costs: the last measured, else the mean of those measured (1 at first).
       int64_t known = 0, sum = 0;
       for (int r : receivers)
@@ -156,6 +186,7 @@ class ElementLevel final : public Variant {
           std::lock_guard<InstrumentedMutex> hold(pool_lock);
           for (const Solver::ElementPair& p : top) pool.push_back({p.receiver, split.get()});
           splits.push_back(std::move(split));
+          pooled.store(pool.size(), std::memory_order_release);
         }
         expanding.fetch_sub(1);
         return;
@@ -166,10 +197,12 @@ class ElementLevel final : public Variant {
       finish(receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
     };
     auto take_piece = [&](Piece* p) {
+      if (pooled.load(std::memory_order_acquire) == 0) return false;  // no lock while empty
       std::lock_guard<InstrumentedMutex> hold(pool_lock);
       if (pool.empty()) return false;
       *p = pool.back();
       pool.pop_back();
+      pooled.store(pool.size(), std::memory_order_release);
       return true;
     };
 
@@ -177,9 +210,14 @@ class ElementLevel final : public Variant {
       for (;;) {
         if (w.id == 0) advance(w);
         uint64_t t0 = ReadCycles();
-        phase.arrive_and_wait();  // the shot is ready (or the run is over)
+        phase.arrive_and_wait();  // the emitter and its culling rays are ready (or the run is over)
         w.counters->idle_task_cycles += ReadCycles() - t0;
         if (done) return;
+        trace(w);
+        if (w.id == 0) plan(w);
+        t0 = ReadCycles();
+        phase.arrive_and_wait();  // the shot's receivers are ready
+        w.counters->idle_task_cycles += ReadCycles() - t0;
         Element* copy = w.copy->For(emitter, shot, core.root(emitter), w.ctx, w.copies);
         for (;;) {
           Piece p;
@@ -197,8 +235,8 @@ class ElementLevel final : public Variant {
           }
           expanding.fetch_sub(1);
           if (expanding.load() == 0) {
-            std::lock_guard<InstrumentedMutex> hold(pool_lock);
-            if (pool.empty()) break;  // what is left runs on others; the barrier waits for it
+            if (pooled.load(std::memory_order_acquire) == 0)
+              break;  // the barrier waits for the rest
             continue;
           }
           t0 = ReadCycles();
