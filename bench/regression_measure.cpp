@@ -16,6 +16,7 @@
 #include "bench/child_process.h"
 #include "bench/machine_load.h"
 #include "bench/sweep_store.h"
+#include "bench/sweep_summary.h"
 #include "bench/topology.h"
 
 namespace hrad {
@@ -23,22 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // The first line a command prints on stdout ("" when it cannot run).
 std::string FirstLine(const std::string& command) {
@@ -72,15 +57,6 @@ double EnergyGained(const json& result) {
   const json& e = result.at("energy");
   const double emitted = Sum(e.at("emitted"));
   return emitted > 0 ? (Sum(e.at("absorbed")) + Sum(e.at("unshot")) - emitted) / emitted : 0.0;
-}
-
-std::string Quoted(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const std::string& a : argv) {
-    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\$`") == std::string::npos;
-    out += (out.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
-  }
-  return out;
 }
 
 // What one case gathers over its runs.
@@ -137,15 +113,16 @@ class Measurer {
     }
     json micro_json = nullptr;
     if (!setup_.micro_json.empty() && !setup_.micro.empty()) micro_json = MicroSuite();
-    json out = {{"hrad_version", HRAD_VERSION},     {"date", UtcNow()},
+    json out = {{"hrad_version", HRAD_VERSION},     {"date", UtcTimestamp()},
                 {"cases_file", cases_.source},      {"repetitions", cases_.repetitions},
                 {"rules", RulesJson(cases_.rules)}, {"micro_suite", micro_json}};
     const json m = RegressionMachine(setup_);
     out["machine"] = m["machine"];
     out["toolchain"] = m["toolchain"];
-    out["calibration"] = {{"seconds", calibration_}, {"median", Median(calibration_)}};
+    const double calibration = calibration_.empty() ? 0.0 : Median(calibration_);
+    out["calibration"] = {{"seconds", calibration_}, {"median", calibration}};
     json cases = json::object();
-    for (const CaseState& s : states_) cases[s.c->name] = CaseJson(s, Median(calibration_));
+    for (const CaseState& s : states_) cases[s.c->name] = CaseJson(s, calibration);
     out["cases"] = cases;
     return out;
   }
@@ -196,12 +173,12 @@ class Measurer {
     const MachineSample after = SampleMachine();
     if (!r.ok()) {
       s.error =
-          Quoted(argv) + ": " + r.Reason() + (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
+          QuotedCommand(argv) + ": " + r.Reason() + (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
       return;
     }
     const std::optional<json> result = ReadJsonFile(Scratch(*s.c, "run.json"));
     if (!result || !result->contains("stats")) {
-      s.error = Quoted(argv) + ": wrote no result JSON";
+      s.error = QuotedCommand(argv) + ": wrote no result JSON";
       return;
     }
     if (LoadBetween(before, after, r.cpu_seconds, r.wall_seconds).under_load) ++s.under_load;
@@ -262,7 +239,7 @@ class Measurer {
     const ChildResult r = RunChild(argv, 20 * cases_.time_limit_seconds);
     if (!r.ok()) {
       s.error =
-          Quoted(argv) + ": " + r.Reason() + (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
+          QuotedCommand(argv) + ": " + r.Reason() + (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
       return;
     }
     std::string why;
@@ -284,7 +261,7 @@ class Measurer {
         setup_.micro, "--benchmark_filter=^BM_", "--benchmark_min_time=0.05",
         "--benchmark_out=" + setup_.micro_json, "--benchmark_out_format=json"};
     const ChildResult r = RunChild(argv, cases_.time_limit_seconds);
-    if (!r.ok()) return {{"error", Quoted(argv) + ": " + r.Reason()}};
+    if (!r.ok()) return {{"error", QuotedCommand(argv) + ": " + r.Reason()}};
     return {{"file", fs::path(setup_.micro_json).filename().string()}, {"seconds", r.wall_seconds}};
   }
 
@@ -307,7 +284,7 @@ class Measurer {
     } else {
       std::vector<std::string> args = {c.scene};
       args.insert(args.end(), c.solve_args.begin(), c.solve_args.end());
-      j["solve"] = Quoted(args);
+      j["solve"] = QuotedCommand(args);
       j["variant"] = c.variant;
       j["threads"] = c.threads;
     }

@@ -46,24 +46,6 @@ class StopSignals {
   }, old_term_{};
 };
 
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string Quoted(const std::vector<std::string>& argv) {
-  std::string out;
-  for (const std::string& a : argv) {
-    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\$`") == std::string::npos;
-    out += (out.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
-  }
-  return out;
-}
-
 }  // namespace
 
 json SweepOutcome::ToJson() const {
@@ -126,7 +108,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
         planned.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds;
 
     progress.Start(index);
-    const std::string started = UtcNow();
+    const std::string started = UtcTimestamp();
     const MachineSample before = SampleMachine();
     const ChildResult child = RunChild(argv, limit, &g_stop, [&] { progress.Tick(); });
     const MachineSample after = SampleMachine();
@@ -163,7 +145,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
                   {"repetition", planned.repetition},
                   {"cachegrind", planned.cachegrind},
                   {"status", ok ? "ok" : "failed"},
-                  {"command", Quoted(argv)},
+                  {"command", QuotedCommand(argv)},
                   {"started_at", started},
                   {"process_wall_seconds", child.wall_seconds},
                   {"child_cpu_seconds", child.cpu_seconds},

@@ -4,7 +4,8 @@
 // names the case while every counter stays equal; a doctored baseline (one counter changed)
 // fails the counter check; bad input exits 2 and writes no baseline. CTest runs other tests
 // beside this one, so its times are judged by a ratio of 100: here only the deterministic
-// signals are under test.
+// signals are under test. At convergence 0.9 the shooting order alone moves a 2-thread run's
+// answer up to about 1 % from sequential's (seen: 0.78 %, 1.04 %), so its answer rule is 5 %.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -31,7 +32,7 @@ class RegressCommand : public ::testing::Test {
     fs::create_directories(dir_);
     std::ofstream(dir_ / "cases.json") << R"({
       "repetitions": 2,
-      "rules": {"time_ratio": 100},
+      "rules": {"time_ratio": 100, "parallel_answer": 0.05},
       "cases": [
         {"name": "cornell-small", "scene": "cornell",
          "args": ["--order", "1", "--epsilon", "1e-2", "--convergence", "0.9"]},
