@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "bench/child_process.h"
+#include "bench/output_file.h"
 #include "bench/regression_compare.h"
 #include "bench/regression_measure.h"
 #include "bench/sweep_store.h"
@@ -22,18 +23,6 @@ class RegressUsage : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-void WriteWhole(const std::string& path, const std::string& text) {
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  const std::string temp = path + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream out(temp, std::ios::binary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + path);
-  }
-  fs::rename(temp, path);
-}
 
 // One line of the history: what the plot draws per commit.
 json HistoryLine(const json& m, const RegressArgs& args) {
@@ -146,7 +135,9 @@ int RunRegressCommand(const RegressArgs& args) {
     setup.quiet = args.quiet;
     json m = MeasureRegression(cases, setup);
     if (!args.commit.empty()) m["commit"] = args.commit;
-    WriteWhole((fs::path(args.out) / "regression.json").string(), m.dump(1) + "\n");
+    PendingOutputs outputs;
+    outputs.Write(outputs.Reserve((fs::path(args.out) / "regression.json").string()),
+                  m.dump(1) + "\n");
     fs::remove_all(setup.work_dir);
 
     int status = 0;
@@ -157,7 +148,7 @@ int RunRegressCommand(const RegressArgs& args) {
           it = m["cases"].contains(it.key()) ? std::next(it) : base["cases"].erase(it);
       const RegressionReport report = CompareRegression(base, m, cases.rules);
       const std::string md = RegressionMarkdown(report, baseline, m);
-      WriteWhole((fs::path(args.out) / "report.md").string(), md);
+      outputs.Write(outputs.Reserve((fs::path(args.out) / "report.md").string()), md);
       std::fwrite(md.data(), 1, md.size(), stdout);
       std::fflush(stdout);
       if (report.Failures() > 0) {
@@ -171,6 +162,7 @@ int RunRegressCommand(const RegressArgs& args) {
                      args.out.c_str());
       }
     }
+    outputs.Commit();
     if (!args.write_baseline.empty()) {
       for (const auto& [name, c] : m["cases"].items())
         if (c.contains("error"))
@@ -178,7 +170,11 @@ int RunRegressCommand(const RegressArgs& args) {
                                    c["error"].get<std::string>());
       json b = m;
       b["reason"] = args.reason;
-      WriteWhole(args.write_baseline, b.dump(1) + "\n");
+      if (const fs::path dir = fs::path(args.write_baseline).parent_path(); !dir.empty())
+        fs::create_directories(dir);
+      PendingOutputs written;
+      written.Write(written.Reserve(args.write_baseline), b.dump(1) + "\n");
+      written.Commit();
       const fs::path micro = fs::path(args.out) / "micro.json";
       if (fs::exists(micro))
         fs::copy_file(micro, fs::path(args.write_baseline).parent_path() / "micro.json",

@@ -13,6 +13,7 @@
 #include <memory>
 #include <numeric>
 #include <thread>
+#include <tuple>
 
 #include "variants/registry.h"
 #include "variants/run_common.h"
@@ -76,7 +77,7 @@ class ElementLevel final : public Variant {
       state.list().Update(receiver, core.UnshotPower(receiver, core.root(receiver)));
       last_pairs[receiver] = pairs;  // this shot's receivers are distinct
     };
-    // Worker 0, between shots: finish the last one, choose the next and its receivers.
+    // Worker 0, between shots: finish the last one, choose the next, make its culling rays.
     auto advance = [&](Worker& w) {
       if (emitter >= 0) {
         core.ClearUnshot(emitter, core.root(emitter));
@@ -126,21 +127,14 @@ class ElementLevel final : public Variant {
       for (int r : receivers)
         if (last_pairs[r] >= 0) ++known, sum += last_pairs[r];
       const int64_t fallback = known > 0 ? std::max<int64_t>(1, sum / known) : 1;
-      std::vector<int64_t> cost(receivers.size());
-      for (size_t i = 0; i < receivers.size(); ++i)
-        cost[i] = last_pairs[receivers[i]] >= 0 ? std::max<int64_t>(1, last_pairs[receivers[i]])
-                                                : fallback;
-      std::vector<size_t> order(receivers.size());
-      std::iota(order.begin(), order.end(), 0);
-      std::stable_sort(order.begin(), order.end(),
-                       [&](size_t a, size_t b) { return cost[a] > cost[b]; });
-      std::vector<int> sorted(receivers.size());
-      expected.resize(receivers.size());
-      for (size_t i = 0; i < order.size(); ++i) {
-        sorted[i] = receivers[order[i]];
-        expected[i] = cost[order[i]];
-      }
-      receivers.swap(sorted);
+      std::vector<std::pair<int64_t, int>> by_cost;  // (expected pairs, receiver)
+      by_cost.reserve(receivers.size());
+      for (int r : receivers)
+        by_cost.push_back({last_pairs[r] >= 0 ? std::max<int64_t>(1, last_pairs[r]) : fallback, r});
+      std::stable_sort(by_cost.begin(), by_cost.end(),
+                       [](const auto& a, const auto& b) { return a.first > b.first; });
+      expected.resize(by_cost.size());
+      for (size_t i = 0; i < by_cost.size(); ++i) std::tie(expected[i], receivers[i]) = by_cost[i];
       work_left = std::accumulate(expected.begin(), expected.end(), int64_t{0});
       next_receiver = 0;
       clock.Maybe(probe, state, shots);
