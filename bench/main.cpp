@@ -150,10 +150,14 @@ int RunSolve(SolveArgs a) {
   if (!a.camera.empty()) camera_override = ParseCamera(a.camera);
   Scene scene = LoadScene(a.scene);
   if (!scene.warnings.empty() && !a.quiet) {
-    std::fprintf(stderr, "hrad: %zu repair warning%s while loading:\n", scene.warnings.size(),
-                 scene.warnings.size() == 1 ? "" : "s");
+    std::string kinds;
+    for (const auto& [kind, count] : CountWarnings(scene.warnings))
+      kinds += (kinds.empty() ? "" : ", ") + std::to_string(count) + " " + kind;
+    std::fprintf(stderr, "hrad: %zu repair warning%s while loading (%s):\n",
+                 scene.warnings.size(), scene.warnings.size() == 1 ? "" : "s", kinds.c_str());
     for (size_t i = 0; i < scene.warnings.size() && i < 5; ++i)
-      std::fprintf(stderr, "hrad: warning: %s\n", scene.warnings[i].c_str());
+      std::fprintf(stderr, "hrad: warning: %s: %s\n", scene.warnings[i].kind.c_str(),
+                   scene.warnings[i].message.c_str());
     if (scene.warnings.size() > 5)
       std::fprintf(stderr, "hrad: ... and %zu more (the result JSON's warnings)\n",
                    scene.warnings.size() - 5);

@@ -47,8 +47,12 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                 {"area", scene.TotalArea()}};
   // Repairs made while loading (the first 100 messages; the count is complete).
   nlohmann::json messages = nlohmann::json::array();
-  for (size_t i = 0; i < scene.warnings.size() && i < 100; ++i) messages.push_back(scene.warnings[i]);
-  j["warnings"] = {{"count", scene.warnings.size()}, {"messages", messages}};
+  for (size_t i = 0; i < scene.warnings.size() && i < 100; ++i) {
+    messages.push_back({{"kind", scene.warnings[i].kind}, {"message", scene.warnings[i].message}});
+  }
+  j["warnings"] = {{"count", scene.warnings.size()},
+                   {"by_kind", CountWarnings(scene.warnings)},
+                   {"messages", messages}};
   j["config"] = {{"variant", run.variant},
                  {"threads", run.options.threads},
                  {"lazy_copy", run.options.lazy_copy},

@@ -2,13 +2,18 @@
 add_library(hrad_scenes STATIC
   box_assembly.cpp
   builtin.cpp
+  colour.cpp
   coplanar_overlaps.cpp
   cornell.cpp
   exact_scenes.cpp
+  face_repair.cpp
   hard_scenes.cpp
   json_locator.cpp
   load.cpp
   mgf_loader.cpp
+  mgf_primitives.cpp
+  mgf_syntax.cpp
+  mgf_transform.cpp
   obj_loader.cpp
   office_contacts.cpp
   office_furniture.cpp
@@ -34,3 +39,7 @@ set_source_files_properties(office_contacts.cpp office_furniture.cpp office_layo
 # The double-precision build, so OBJ coordinates keep every digit.
 find_package(tinyobjloader REQUIRED)
 target_link_libraries(hrad_scenes PRIVATE tinyobjloader::tinyobjloader_double)
+# Faces that need repair (holes, out of plane, crossing) are triangulated by CGAL's
+# constrained Delaunay triangulation (header-only; exact predicates through GMP/MPFR).
+find_package(CGAL REQUIRED)
+target_link_libraries(hrad_scenes PRIVATE CGAL::CGAL)

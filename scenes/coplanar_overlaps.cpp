@@ -82,7 +82,7 @@ bool BoundsOverlap(const Bounds3& a, const Bounds3& b, double pad) {
 
 }  // namespace
 
-int LiftCoplanarOverlaps(Scene& scene, std::vector<std::string>* warnings) {
+int LiftCoplanarOverlaps(Scene& scene, std::vector<SceneWarning>* warnings) {
   const double diagonal = scene.Bounds().Diagonal();
   if (!(diagonal > 0)) return 0;
   const double tol = kCoplanarOverlapTolerance * diagonal;
@@ -189,7 +189,7 @@ int LiftCoplanarOverlaps(Scene& scene, std::vector<std::string>* warnings) {
       std::string w = "surface '";
       w.append(surface.name).append("' overlaps '").append(scene.surfaces[lift[s].over].name);
       w.append("' in its plane: lifted ").append(lifted_by).append(" m along its normal");
-      warnings->push_back(std::move(w));
+      warnings->push_back({"coplanar-overlap", std::move(w)});
     }
   }
   return lifted;

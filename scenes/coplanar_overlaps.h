@@ -22,6 +22,6 @@ inline constexpr double kDecalLift = 1e-5;
 
 // Lifts every such surface (its patches and vertices); one warning per lifted surface.
 // Returns the number lifted.
-int LiftCoplanarOverlaps(Scene& scene, std::vector<std::string>* warnings);
+int LiftCoplanarOverlaps(Scene& scene, std::vector<SceneWarning>* warnings);
 
 }  // namespace hrad

@@ -4,34 +4,34 @@
 
 #include <string>
 
+#include "scenes/mgf_primitives.h"
 #include "scenes/scene.h"
 
 namespace hrad {
 
-// How finely curved MGF primitives are cut into polygons: every circle (cyl, cone, ring, and
-// each band of a sphere) into kMgfCircleSegments pieces, a sphere into kMgfSphereBands bands
-// of latitude. A sphere gives segments x bands surfaces, a cylinder or cone segments, a
-// ring segments.
-inline constexpr int kMgfCircleSegments = 16;
-inline constexpr int kMgfSphereBands = 8;
-
 // Includes may nest this deep (which also stops an include cycle).
 inline constexpr int kMgfMaxIncludeDepth = 16;
 
-// Loads an MGF file: f, sph, cyl, cone, ring and prism under the xf transforms in effect
-// (-t, -rx, -ry, -rz, -s, -mx, -my, -mz, -i, -a; nested; also given with `i`), with
-// materials from m, c, cxy, rd and ed. Each polygon (each piece of a curved primitive) is
-// one surface named "<o>/<o>/.../<k>" by the enclosing objects ("face/<k>" outside any),
-// facing by the right-hand rule (rings by their vertex normal; f ignores vertex normals).
-// Reflectance: the CIE (x, y) colour in effect at `rd`, with luminance rd, as linear RGB on
-// the sRGB primaries (equal-energy white, so uncoloured is grey). Emission: ed (lm/m^2)
-// / 179 lm/W as W/m^2, coloured the same way. Checked but ignored: sides (hrad surfaces are
-// one-sided, so a two-sided MGF material reflects on its front only), td, rs, ts, ir, and
-// cct, cspec, cmix (the colour stays as it was). The scene is named by the file's stem.
-// SceneError, located at file, line and column, for an unknown entity or an unsupported one
-// (torus, ies, fh), a wrong argument count, a bad number, an undefined vertex, colour or
-// material, an unbalanced xf, an include that is missing or too deep, and for anything
-// SceneBuilder rejects.
+// Loads an MGF file: f (seams cut holes), fh, sph, cyl, cone, ring, torus and prism under
+// the xf transforms in effect (-t, -rx, -ry, -rz, -s, -mx, -my, -mz, -i, -a; nested; also
+// given with `i`), with materials from m, c, cxy, cct, cspec, cmix, rd and ed. Each face
+// (each piece of a curved primitive) is one surface named "<o>/<o>/.../<k>" by the
+// enclosing objects ("face/<k>" outside any), facing by the right-hand rule (rings and tori
+// by their vertex normal; f ignores vertex normals). Reflectance: the CIE (x, y) colour in
+// effect at `rd`, with luminance rd, as linear RGB on the sRGB primaries (equal-energy
+// white, so uncoloured is grey). Emission: ed (lm/m^2) / 179 lm/W as W/m^2, coloured the
+// same way. Checked but ignored: sides (hrad surfaces are one-sided, so a two-sided MGF
+// material reflects on its front only), td, rs, ts, ir. The scene is named by the file's
+// stem.
+// Repaired, each with a warning in Scene::warnings (kind in brackets): faces with holes,
+// out of plane [non-planar] or crossing themselves [self-crossing] triangulated, repeated
+// vertices dropped [repeated-vertex], faces without area dropped [degenerate], rd >= 1
+// clamped to 0.999 [reflectance-clamped], colours outside the RGB gamut desaturated at equal
+// luminance [gamut], ies and unknown entities skipped [skipped-entity], a spectrum without
+// visible energy ignored [colour].
+// SceneError, located at file, line and column, for a wrong argument count, a bad number,
+// an undefined vertex, colour or material, an unbalanced xf, an include that is missing or
+// too deep, and for anything SceneBuilder rejects.
 Scene LoadSceneMgf(const std::string& path);
 
 }  // namespace hrad

@@ -24,6 +24,8 @@
 #include <unordered_set>
 #include <vector>
 
+#include "scenes/colour.h"
+#include "scenes/face_repair.h"
 #include "scenes/scene_text.h"
 
 namespace hrad {
@@ -33,6 +35,7 @@ namespace fs = std::filesystem;
 
 // Faces before any usemtl get a mid grey, as OBJ viewers commonly show them.
 constexpr double kDefaultReflectance = 0.5;
+
 
 // --- Text ------------------------------------------------------------------------------
 
@@ -386,8 +389,16 @@ class ObjReader {
                       ")");
     }
     const MtlMaterial& m = it->second;
+    Rgb kd = m.kd;
+    for (int c = 0; c < 3; ++c) {
+      if (kd[c] < 1) continue;
+      builder_.Warn(m.kd_at[c], "reflectance-clamped",
+                    "material '" + m.name + "': Kd " + FormatNumber(kd[c]) + " clamped to " +
+                        FormatNumber(kMaxReflectance) + " (reflectance must stay below 1)");
+      kd[c] = kMaxReflectance;
+    }
     try {
-      builder_.AddMaterial(m.name, m.kd, m.ke, [&m](std::string_view part, int c) {
+      builder_.AddMaterial(m.name, kd, m.ke, [&m](std::string_view part, int c) {
         if (part == "reflectance" && c >= 0 && c < 3) return m.kd_at[c];
         if (part == "emission" && c >= 0 && c < 3) return m.ke_at[c];
         return m.defined;
@@ -412,17 +423,38 @@ class ObjReader {
       }
       vertices.push_back(positions_[r.index]);
     }
+    const SourceLoc at{path_, f.line};
+    if (f.count < 3) {  // not a face at all (OBJ writes lines with l)
+      throw SceneError(at, "surface '" + f.name + "': a polygon needs at least 3 vertices, got " +
+                               std::to_string(f.count));
+    }
+    const RepairedFace face = RepairFace(std::vector<std::vector<Vec3>>{vertices});
+    if (face.repair == FaceRepair::kDegenerate) {
+      builder_.Warn(at, "degenerate", "face '" + f.name + "' dropped: " + face.detail);
+      return;
+    }
+    if (duplicates_.Seen(face.vertices)) {
+      builder_.Warn(at, "duplicate-face",
+                    "face '" + f.name + "' dropped: the same vertices as an earlier face");
+      return;
+    }
     const Usemtl* use = f.usemtl >= 0 ? &usemtls_[f.usemtl] : nullptr;
     if (use) AddMaterialFor(*use, f);
     const std::string& material = use ? use->name : DefaultMaterial();
-    builder_.AddSurface(f.name, material, vertices,
-                        [&](std::string_view part, int index) -> SourceLoc {
-                          if (part == "vertices" && index >= 0 && index < f.count) {
-                            return {path_, f.line, refs_[f.first + index].column};
-                          }
-                          if (part == "material" && use) return use->at;
-                          return {path_, f.line};
-                        });
+    if (!face.triangles.empty()) {
+      builder_.AddTriangulatedSurface(f.name, material, face.vertices, face.triangles, at);
+    } else {
+      const bool as_given = face.repair == FaceRepair::kNone;
+      builder_.AddSurface(f.name, material, face.vertices,
+                          [&](std::string_view part, int index) -> SourceLoc {
+                            if (as_given && part == "vertices" && index >= 0 && index < f.count) {
+                              return {path_, f.line, refs_[f.first + index].column};
+                            }
+                            if (part == "material" && use) return use->at;
+                            return at;
+                          });
+    }
+    if (const char* kind = RepairWarningKind(face.repair)) builder_.Warn(at, kind, "face '" + f.name + "': " + face.detail);
   }
 
   std::string path_;
@@ -438,6 +470,7 @@ class ObjReader {
   std::string library_names_;                  // as written, for messages
   std::unordered_map<std::string, MtlMaterial> materials_;
   std::string default_material_;
+  DuplicateFaces duplicates_;
 };
 
 }  // namespace

@@ -78,6 +78,13 @@ double Diameter(std::span<const Vec3> v) {
   return std::sqrt(d2);
 }
 
+double PlanarityTolerance(std::span<const Vec3> v, double diameter) {
+  double magnitude = 0;
+  for (const Vec3& p : v)
+    magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+  return std::max(kPlanarityTolerance * diameter, kCoordinatePrecision * magnitude);
+}
+
 std::optional<PolygonIssue> CheckPolygon(std::span<const Vec3> v) {
   const int n = static_cast<int>(v.size());
   if (n < 3) {
@@ -130,12 +137,13 @@ std::optional<PolygonIssue> CheckPolygon(std::span<const Vec3> v) {
     const double distance = std::fabs(Dot(v[i] - centre, unit));
     if (distance > worst_distance) worst = i, worst_distance = distance;
   }
-  if (worst_distance > kPlanarityTolerance * d) {
-    return PolygonIssue{
-        "not planar: vertex " + std::to_string(worst) + " is " + FormatNumber(worst_distance, 3) +
-            " from the best-fit plane (tolerance 1e-5 x diameter " + FormatNumber(d, 3) + " = " +
-            FormatNumber(kPlanarityTolerance * d, 3) + ")",
-        worst};
+  if (const double tolerance = PlanarityTolerance(v, d); worst_distance > tolerance) {
+    return PolygonIssue{"not planar: vertex " + std::to_string(worst) + " is " +
+                            FormatNumber(worst_distance, 3) +
+                            " from the best-fit plane (tolerance " + FormatNumber(tolerance, 3) +
+                            ": the larger of 1e-5 x diameter " + FormatNumber(d, 3) +
+                            " and 4e-7 x the largest coordinate)",
+                        worst};
   }
 
   // Simple: no two edges meet except neighbours at their shared vertex, and those do not

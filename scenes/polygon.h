@@ -17,6 +17,13 @@ inline constexpr double kCoincidentTolerance = 1e-9;     // x d: closer vertices
 inline constexpr double kZeroAreaTolerance = 1e-12;      // x d^2
 inline constexpr double kPlanarityTolerance = 1e-5;      // x d: distance from best-fit plane
 inline constexpr double kParallelogramTolerance = 1e-6;  // x d: |v0 + v2 - v1 - v3|
+// x the largest coordinate magnitude: about what a float (24 bits) or 7 significant digits
+// keep of a coordinate, so that an exporter's rounding does not make a face "not planar".
+inline constexpr double kCoordinatePrecision = 4e-7;
+
+// How far from its best-fit plane a polygon's vertices may lie: the larger of
+// kPlanarityTolerance x its diameter and kCoordinatePrecision x its largest |coordinate|.
+double PlanarityTolerance(std::span<const Vec3> vertices, double diameter);
 
 // Newell's normal: perpendicular to the best-fit plane, oriented by the counter-clockwise
 // vertex order, of length twice the (projected) area. Robust for concave polygons.

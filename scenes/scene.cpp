@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 
 #include "scenes/coplanar_overlaps.h"
 #include "scenes/polygon.h"
@@ -88,6 +89,12 @@ int Scene::EmitterCount() const {
   return count;
 }
 
+std::map<std::string, size_t> CountWarnings(const std::vector<SceneWarning>& warnings) {
+  std::map<std::string, size_t> counts;
+  for (const SceneWarning& w : warnings) ++counts[w.kind];
+  return counts;
+}
+
 // --- SceneBuilder --------------------------------------------------------------------
 
 SceneBuilder::SceneBuilder(std::string scene_name) { scene_.name = std::move(scene_name); }
@@ -163,6 +170,44 @@ int SceneBuilder::AddSurface(const std::string& name, const std::string& materia
                              static_cast<int32_t>(scene_.patches.size()) - first_patch, loc});
   surfaces_by_name_.emplace(name, Defined{index, loc});
   return index;
+}
+
+int SceneBuilder::AddTriangulatedSurface(const std::string& name, const std::string& material,
+                                         const std::vector<Vec3>& vertices,
+                                         const std::vector<std::array<int, 3>>& triangles,
+                                         const SourceLoc& loc) {
+  CheckName(surfaces_by_name_, "surface", name, loc);
+  const std::string label = "surface '" + name + "': ";
+  const auto m = materials_by_name_.find(material);
+  if (m == materials_by_name_.end()) {
+    throw SceneError(loc, label + "unknown material '" + material + "'");
+  }
+  if (triangles.empty()) throw SceneError(loc, label + "has no triangles");
+  const auto index = static_cast<int32_t>(scene_.surfaces.size());
+  const auto first_patch = static_cast<int32_t>(scene_.patches.size());
+  const int n = static_cast<int>(vertices.size());
+  for (size_t k = 0; k < triangles.size(); ++k) {
+    const auto& t = triangles[k];
+    if (t[0] < 0 || t[0] >= n || t[1] < 0 || t[1] >= n || t[2] < 0 || t[2] >= n) {
+      throw std::logic_error(label + "triangle index out of range");
+    }
+    const std::vector<Vec3> corners{vertices[t[0]], vertices[t[1]], vertices[t[2]]};
+    if (const auto issue = CheckPolygon(corners)) {
+      scene_.patches.resize(first_patch);
+      throw SceneError(loc, label + "triangle " + std::to_string(k) + ": " + issue->message);
+    }
+    scene_.patches.push_back(
+        {Shape::kTriangle, index, corners[0], corners[1] - corners[0], corners[2] - corners[0]});
+  }
+  scene_.surfaces.push_back({name, m->second.index, vertices, first_patch,
+                             static_cast<int32_t>(scene_.patches.size()) - first_patch, loc});
+  surfaces_by_name_.emplace(name, Defined{index, loc});
+  return index;
+}
+
+void SceneBuilder::Warn(const SourceLoc& at, const std::string& kind, const std::string& message) {
+  const std::string where = at.ToString();
+  scene_.warnings.push_back({kind, where.empty() ? message : where + ": " + message});
 }
 
 void SceneBuilder::AddPointLight(const std::string& name, const Vec3& position, const Rgb& power,

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -100,6 +101,16 @@ struct Camera {
   double fov_degrees = 40.0;  // vertical field of view
 };
 
+// Something a loader repaired or skipped. `kind` is one of a few fixed words ("non-planar",
+// "degenerate", "gamut", ...: the README lists them), so repairs can be counted by kind.
+struct SceneWarning {
+  std::string kind;
+  std::string message;  // "file:line:col: what was done"
+};
+
+// How many warnings of each kind, in kind order.
+std::map<std::string, size_t> CountWarnings(const std::vector<SceneWarning>& warnings);
+
 struct Scene {
   std::string name;
   std::vector<Material> materials;
@@ -107,8 +118,8 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<PointLight> point_lights;
   std::optional<Camera> camera;
-  // What was repaired while building it (scenes/coplanar_overlaps.h), one line each.
-  std::vector<std::string> warnings;
+  // What was repaired or skipped while loading and building it, one entry each.
+  std::vector<SceneWarning> warnings;
 
   Bounds3 Bounds() const;     // of every patch corner and point light
   double TotalArea() const;   // sum of patch areas
@@ -132,6 +143,13 @@ class SceneBuilder {
   // not, as long as it is simple) is split into triangles.
   int AddSurface(const std::string& name, const std::string& material,
                  const std::vector<Vec3>& vertices, const SourceLoc& loc = {});
+  // A surface already cut into triangles (indices into `vertices`, counter-clockwise seen
+  // from the front; they need not be coplanar): each triangle non-degenerate and finite,
+  // unique name, known material. For faces a loader repaired (scenes/face_repair.h).
+  int AddTriangulatedSurface(const std::string& name, const std::string& material,
+                             const std::vector<Vec3>& vertices,
+                             const std::vector<std::array<int, 3>>& triangles,
+                             const SourceLoc& loc);
   // Finite position, power >= 0 and finite, unique name.
   void AddPointLight(const std::string& name, const Vec3& position, const Rgb& power,
                      const SourceLoc& loc = {});
@@ -151,6 +169,9 @@ class SceneBuilder {
   // Throws if the scene has no surfaces. Lifts coplanar overlapping surfaces apart (decals),
   // with a warning each.
   Scene Build(const SourceLoc& loc = {}) &&;
+
+  // Records a repair (kind as in SceneWarning) for the scene's warnings.
+  void Warn(const SourceLoc& at, const std::string& kind, const std::string& message);
 
  private:
   Scene scene_;

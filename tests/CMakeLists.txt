@@ -23,6 +23,10 @@ hrad_add_test(load_test hrad_scenes)
 hrad_add_test(office_scenes_test hrad_solver)
 hrad_add_test(obj_loader_test hrad_scenes)
 hrad_add_test(mgf_loader_test hrad_scenes)
+hrad_add_test(colour_test hrad_scenes)
+hrad_add_test(face_repair_test hrad_scenes)
+hrad_add_test(mgf_repair_test hrad_solver)
+hrad_add_test(obj_repair_test hrad_solver)
 
 # solver/
 hrad_add_test(basis_test hrad_solver)

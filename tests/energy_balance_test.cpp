@@ -99,8 +99,9 @@ TEST(ClosedScenes, CoplanarRugIsLiftedAndGainsNoEnergy) {
   sb.AddSurface("right", "wall", {{1, 0, 0}, {1, 0, 1}, {1, 1, 1}, {1, 1, 0}});
   Scene scene = std::move(sb).Build();
   ASSERT_EQ(scene.warnings.size(), 1u);
-  EXPECT_NE(scene.warnings[0].find("'rug' overlaps 'floor'"), std::string::npos)
-      << scene.warnings[0];
+  EXPECT_EQ(scene.warnings[0].kind, "coplanar-overlap");
+  EXPECT_NE(scene.warnings[0].message.find("'rug' overlaps 'floor'"), std::string::npos)
+      << scene.warnings[0].message;
   for (int order = 1; order <= 3; ++order) {
     SolveOptions o;
     o.order = order;

@@ -73,6 +73,14 @@ std::string Vertex(const std::string& name, const Vec3& p) {
 // The triangle p (1, 0, 0), q (1, 1, 0), r (1, 0, 1), facing +x.
 const std::string kTriangle =
     Vertex("p", {1, 0, 0}) + Vertex("q", {1, 1, 0}) + Vertex("r", {1, 0, 1});
+// With s, the other half of the unit square at x = 1: faces that are not duplicates.
+const std::string kSquare = kTriangle + Vertex("s", {1, 1, 1});
+
+// How many of the scene's warnings are of `kind`.
+size_t Warnings(const Scene& scene, const std::string& kind) {
+  return static_cast<size_t>(std::count_if(scene.warnings.begin(), scene.warnings.end(),
+                                           [&](const SceneWarning& w) { return w.kind == kind; }));
+}
 
 const Surface& Named(const Scene& scene, const std::string& name) {
   for (const Surface& s : scene.surfaces) {
@@ -166,7 +174,7 @@ TEST(MgfLoader, LoadSceneDispatchesOnExtension) {
 }
 
 TEST(MgfLoader, ColourIsConvertedKeepingLuminance) {
-  const Scene scene = Load(kTriangle + R"(f p q r
+  const Scene scene = Load(kSquare + R"(f p q r
 m red =
 	c
 		cxy 0.5 0.35
@@ -179,7 +187,7 @@ m glow =
 m red
 f p r q
 m glow
-f q r p
+f q s r
 )");
   ASSERT_EQ(scene.surfaces.size(), 3u);
   // Luminance weights of the sRGB primaries under an equal-energy white.
@@ -199,16 +207,16 @@ f q r p
 }
 
 TEST(MgfLoader, MaterialContexts) {
-  const Scene scene = Load(kTriangle + R"(m grey =
+  const Scene scene = Load(kSquare + R"(m grey =
 	rd 0.5
 m alias = grey
 f p q r
 m grey
 f p r q
 	rd 0.25
-f q r p
+f q s r
 m grey
-f q p r
+f q r s
 )");
   ASSERT_EQ(scene.surfaces.size(), 4u);
   const auto material = [&](int i) { return scene.materials[scene.surfaces[i].material]; };
@@ -222,16 +230,19 @@ f q p r
 }
 
 TEST(MgfLoader, ObjectNaming) {
-  const Scene scene = Load(kTriangle + R"(f p q r
+  // Six faces through the edge p q, none a duplicate of another.
+  std::string tips;
+  for (int k = 0; k < 6; ++k) tips += Vertex("t" + std::to_string(k), {2.0 + k, 0, 1});
+  const Scene scene = Load(kTriangle + tips + R"(f p q t0
 o desk
-	f p q r
+	f p q t1
 	o drawer
-		f p q r
-		f p q r
+		f p q t2
+		f p q t3
 	o
-	f p q r
+	f p q t4
 o
-f p q r
+f p q t5
 )");
   std::vector<std::string> names;
   for (const Surface& s : scene.surfaces) names.push_back(s.name);
@@ -372,15 +383,15 @@ TEST(MgfLoader, IncludeWithTransform) {
   Write("parts/leg.mgf", kTriangle + "f p q r\ni more.mgf\n");
   Write("parts/more.mgf", "f q r p\n");  // relative to the file that includes it
   const Scene scene = Load("o table\n\ti parts/leg.mgf -t 0 0 5\n\tf p q r\no\n");
-  ASSERT_EQ(scene.surfaces.size(), 3u);
+  // The first two faces coincide (the second is the first from another vertex): the second
+  // is dropped as a duplicate, with a warning that names its file.
+  ASSERT_EQ(scene.surfaces.size(), 2u);
   EXPECT_EQ(scene.surfaces[0].vertices[0], (Vec3{1, 0, 5}));
-  // The first two faces coincide, so Build lifts one off the other by 1e-5 of the scene's
-  // diagonal (scenes/coplanar_overlaps.h) and says so.
-  EXPECT_LT(Length(scene.surfaces[1].vertices[0] - Vec3{1, 1, 5}), 1e-4);
-  EXPECT_EQ(scene.warnings.size(), 1u);
-  EXPECT_EQ(scene.surfaces[2].vertices[0], (Vec3{1, 0, 0}));  // the vertices stay defined
-  EXPECT_EQ(scene.surfaces[2].name, "table/2");
-  EXPECT_THAT(scene.surfaces[1].loc.file, HasSubstr("more.mgf"));
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_EQ(scene.warnings[0].kind, "duplicate-face");
+  EXPECT_THAT(scene.warnings[0].message, HasSubstr("more.mgf:1:1: face 'table/1' dropped"));
+  EXPECT_EQ(scene.surfaces[1].vertices[0], (Vec3{1, 0, 0}));  // the vertices stay defined
+  EXPECT_EQ(scene.surfaces[1].name, "table/2");
 }
 
 // --- Errors ----------------------------------------------------------------------------
@@ -393,10 +404,13 @@ TEST(MgfLoader, UndefinedVertex) {
   EXPECT_MGF_ERROR("c x = y\n", 1, {"c: undefined colour 'y'"});
 }
 
-TEST(MgfLoader, UnknownAndUnsupportedEntities) {
-  EXPECT_MGF_ERROR(kTriangle + "fc p q r\n", 7, {"scene.mgf:7:1: unknown entity 'fc'"});
-  EXPECT_MGF_ERROR(kTriangle + "torus p 1 2\n", 7, {"'torus' is not supported"});
-  EXPECT_MGF_ERROR("ies lamp.ies\n", 1, {"'ies' is not supported"});
+TEST(MgfLoader, UnknownEntitiesAndIesAreSkippedWithAWarning) {
+  // As the reference parser does: an entity it does not know is skipped, with a warning.
+  const Scene scene = Load(kTriangle + "fc p q r\nf p q r\nies lamp.ies -m 2\n");
+  EXPECT_EQ(scene.surfaces.size(), 1u);
+  ASSERT_EQ(Warnings(scene, "skipped-entity"), 2u);
+  EXPECT_THAT(scene.warnings[0].message, HasSubstr("scene.mgf:7:1: unknown entity 'fc' skipped"));
+  EXPECT_THAT(scene.warnings[1].message, HasSubstr("scene.mgf:9:1: 'ies' skipped"));
 }
 
 TEST(MgfLoader, BadTransform) {
@@ -420,16 +434,13 @@ TEST(MgfLoader, UnbalancedTransform) {
 }
 
 TEST(MgfLoader, BadMaterialValues) {
-  EXPECT_MGF_ERROR(kTriangle + "m bright =\n\trd 1.2\nf p q r\n", 9,
-                   {"surface 'face/0': material 'bright': reflectance must be in [0, 1), got 1.2 "
-                    "(red) (from rd 1.2 at ",
+  EXPECT_MGF_ERROR(kTriangle + "m dark =\n\trd -0.2\nf p q r\n", 9,
+                   {"surface 'face/0': material 'dark': reflectance must be in [0, 1), got -0.2 "
+                    "(red) (from rd -0.2 at ",
                     "scene.mgf:8:5)"});
   EXPECT_MGF_ERROR(kTriangle + "m bright =\n\trd abc\n", 8, {"rd: 'abc' is not a number"});
   EXPECT_MGF_ERROR(kTriangle + "m bright =\n\trd 0.5 0.5\n", 8,
                    {"rd: wrong number of arguments: got 2, expected 'rd value'"});
-  // A saturated red at half luminance is outside what RGB reflectances can be.
-  EXPECT_MGF_ERROR(kTriangle + "m red =\n\tc\n\tcxy 0.64 0.33\n\trd 0.5\nf p q r\n", 11,
-                   {"reflectance must be in [0, 1), got 1.95", "(from rd 0.5 in cxy 0.64 0.33 at"});
   EXPECT_MGF_ERROR(kTriangle + "m lamp =\n\ted -5\nf p q r\n", 9,
                    {"emission must be finite and >= 0", "(from ed -5 lm/m^2 / 179 lm/W at"});
   EXPECT_MGF_ERROR("c\ncxy 0.8 0.5\n", 2, {"cxy: chromaticity must have"});
@@ -445,13 +456,11 @@ TEST(MgfLoader, BadGeometry) {
   EXPECT_MGF_ERROR(kTriangle + "ring p 0 1\n", 7, {"ring: vertex 'p' has no normal"});
   EXPECT_MGF_ERROR(kTriangle + "prism p q r 0\n", 7, {"prism: the length must not be zero"});
   EXPECT_MGF_ERROR(kTriangle + "f p q\n", 7,
-                   {"surface 'face/0': a polygon needs at least 3 vertices, got 2"});
+                   {"f: wrong number of arguments: got 2, expected 'f v1 v2 v3 ...'"});
+  EXPECT_MGF_ERROR(kTriangle + "fh p q r - p q\n", 7, {"fh: a contour needs at least 3 vertices"});
+  EXPECT_MGF_ERROR(kTriangle + "torus p 1 2\n", 7, {"torus: vertex 'p' has no normal"});
   EXPECT_MGF_ERROR("v a =\n\tp 0 0 x\n", 2, {"scene.mgf:2:8: p: 'x' is not a number"});
   EXPECT_MGF_ERROR("v a =\n\tp 0 0\n", 2, {"p: wrong number of arguments"});
-  EXPECT_MGF_ERROR(kTriangle + Vertex("s", {2, 1, 1}) + "f p q s r\n", 9,
-                   {"surface 'face/0': not planar"});
-  EXPECT_MGF_ERROR(kTriangle + Vertex("s", {2, 0, 0}) + "f p q r p s\n", 9,
-                   {"scene.mgf:9:9: f: vertex 'p' appears twice: faces with holes (seams)"});
   EXPECT_MGF_ERROR("# nothing\n", 0, {"has no surfaces"});
 }
 

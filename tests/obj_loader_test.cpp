@@ -197,23 +197,31 @@ f 2 3 4
 }
 
 TEST(ObjLoader, GroupNaming) {
+  // Eight faces through the edge 1 2, none a duplicate of another.
   const Scene scene = LoadSceneObj(Write("g.obj", R"(v 0 0 0
 v 1 0 0
 v 0 1 0
+v 0 1 1
+v 0 1 2
+v 0 1 3
+v 0 1 4
+v 0 1 5
+v 0 1 6
+v 0 1 7
 f 1 2 3
 o desk
-f 1 2 3
+f 1 2 4
 g top
-f 1 2 3
-f 1 2 3
+f 1 2 5
+f 1 2 6
 g legs
-f 1 2 3
+f 1 2 7
 g top
-f 1 2 3
+f 1 2 8
 g
-f 1 2 3
+f 1 2 9
 o chair back
-f 1 2 3
+f 1 2 10
 )"));
   std::vector<std::string> names;
   for (const Surface& s : scene.surfaces) names.push_back(s.name);
@@ -286,17 +294,19 @@ TEST(ObjLoader, NonNumericCoordinate) {
   EXPECT_OBJ_ERROR("v 0 0\n", "", "room.obj", 1, {"v needs 3 coordinates x y z"});
 }
 
-TEST(ObjLoader, ReflectanceOfOneOrMoreIsAnError) {
-  Write("room.mtl", "# wood\nnewmtl wood\nKd 1.2 0.5 0.5\n");
-  const std::string path = Write(
-      "room.obj", "mtllib room.mtl\n" + std::string(kTriangle) + "o desk\nusemtl wood\nf 1 2 3\n");
-  const SceneError e = ErrorOf(path);
-  EXPECT_EQ(e.what(), path +
-                          ":7: surface 'desk/0': material 'wood': reflectance must be in [0, "
-                          "1), got 1.2 (red) (from " +
-                          TestDir() + "/room.mtl:3:4)");
+TEST(ObjLoader, ReflectanceOfOneOrMoreIsClampedWithAWarning) {
+  Write("room.mtl", "# wood\nnewmtl wood\nKd 1.2 0.5 1\n");
+  const Scene scene = LoadSceneObj(Write(
+      "room.obj", "mtllib room.mtl\n" + std::string(kTriangle) + "o desk\nusemtl wood\nf 1 2 3\n"));
+  EXPECT_EQ(MaterialOf(scene, "desk/0").reflectance, (Rgb{0.999, 0.5, 0.999}));
+  ASSERT_EQ(scene.warnings.size(), 2u);
+  EXPECT_EQ(scene.warnings[0].kind, "reflectance-clamped");
+  EXPECT_THAT(scene.warnings[0].message,
+              HasSubstr("room.mtl:3:4: material 'wood': Kd 1.2 clamped to 0.999"));
+  EXPECT_THAT(scene.warnings[1].message, HasSubstr("room.mtl:3:12: material 'wood': Kd 1 clamped"));
+  // Below 0 is no reflectance at all: an error.
   EXPECT_OBJ_ERROR(std::string(kTriangle) + "mtllib room.mtl\nusemtl wood\nf 1 2 3\n",
-                   "newmtl wood\nKd 0.5 1 0.5\n", "room.obj", 6, {"got 1 (green)", "room.mtl:2:8"});
+                   "newmtl wood\nKd 0.5 -0.1 0.5\n", "room.obj", 6, {"got -0.1 (green)", "room.mtl:2:8"});
 }
 
 TEST(ObjLoader, NegativeEmission) {
@@ -330,16 +340,30 @@ TEST(ObjLoader, UnknownMaterial) {
                    {"unknown material 'gold' (no mtllib names a material library)"});
 }
 
-TEST(ObjLoader, NonPlanarFace) {
-  EXPECT_OBJ_ERROR("v 0 0 0\nv 2 0 0\nv 2 2 0.5\nv 0 2 0\no slab\nf 1 2 3 4\n", "", "room.obj", 6,
-                   {"surface 'slab/0': not planar"});
-  EXPECT_GT(ErrorOf(TestDir() + "/room.obj").loc().column, 2);  // at a vertex of the face
+TEST(ObjLoader, NonPlanarFaceIsTriangulatedWithAWarning) {
+  const Scene scene = LoadSceneObj(
+      Write("room.obj", "v 0 0 0\nv 2 0 0\nv 2 2 0.5\nv 0 2 0\no slab\nf 1 2 3 4\n"));
+  ASSERT_EQ(scene.surfaces.size(), 1u);
+  EXPECT_EQ(scene.surfaces[0].name, "slab/0");
+  EXPECT_EQ(scene.surfaces[0].patch_count, 2);
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_EQ(scene.warnings[0].kind, "non-planar");
+  EXPECT_THAT(scene.warnings[0].message, HasSubstr("room.obj:6: face 'slab/0': not planar"));
+  // Its two triangles are those of the quad's vertices: the area is theirs.
+  const double a1 = 0.5 * Length(Cross(Vec3{2, 0, 0}, Vec3{2, 2, 0.5}));
+  const double a2 = 0.5 * Length(Cross(Vec3{2, 2, 0.5}, Vec3{0, 2, 0}));
+  const double b1 = 0.5 * Length(Cross(Vec3{2, 0, 0} - Vec3{0, 2, 0}, Vec3{2, 2, 0.5} - Vec3{0, 2, 0}));
+  const double b2 = 0.5 * Length(Cross(Vec3{2, 0, 0}, Vec3{0, 2, 0}));
+  EXPECT_TRUE(std::fabs(scene.TotalArea() - (a1 + a2)) < 1e-12 ||
+              std::fabs(scene.TotalArea() - (b1 + b2)) < 1e-12)
+      << scene.TotalArea();
 }
 
 TEST(ObjLoader, OtherBadInput) {
   EXPECT_OBJ_ERROR(kTriangle, "", "room.obj", 0, {"scene 'room' has no surfaces"});
-  EXPECT_OBJ_ERROR("v 0 0 0\nv 0 0 0\nv 1 0 0\nf 1 2 3\n", "", "room.obj", 4,
-                   {"surface 'face/0': vertex 1 coincides with vertex 0"});
+  // A face whose only other faces have no area leaves nothing to solve.
+  EXPECT_OBJ_ERROR("v 0 0 0\nv 0 0 0\nv 1 0 0\nf 1 2 3\n", "", "room.obj", 0,
+                   {"scene 'room' has no surfaces"});
   EXPECT_OBJ_ERROR("cstype bspline\n", "", "room.obj", 1, {"free-form geometry"});
   EXPECT_OBJ_ERROR(std::string(kTriangle) + "usemtl\n", "", "room.obj", 4,
                    {"usemtl needs a material name"});

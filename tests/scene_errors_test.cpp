@@ -142,7 +142,23 @@ TEST(SceneErrors, NonPlanar) {
                 [1, 3, 0.5], [0, 2, 0]]})"));
   EXPECT_EQ(e.loc().line, 8) << e.what();  // the vertex farthest from the plane
   EXPECT_THAT(e.what(), StartsWith("bad.json:8:17: surface 'x': not planar: vertex 3 is 0."));
-  EXPECT_THAT(e.what(), HasSubstr("from the best-fit plane (tolerance 1e-5 x diameter"));
+  EXPECT_THAT(e.what(), HasSubstr("from the best-fit plane (tolerance 3.2e-05: the larger of "
+                                  "1e-5 x diameter 3.2 and 4e-7 x the largest coordinate)"));
+}
+
+// What a float keeps of a coordinate is not a fault: a 7 mm quad with a corner 0.8 um out of
+// plane 40 m from the origin (a float there rounds to 2.4 um) loads; the same quad at the
+// origin, where the coordinates hold far more, is not planar.
+TEST(SceneErrors, PlanarityToleratesTheCoordinatesPrecision) {
+  const auto quad = [](double x0) {
+    return WithSurface(R"(  {"name": "tile", "material": "grey", "vertices": [[)" +
+                       FormatNumber(x0) + R"(, 0, 0], [)" + FormatNumber(x0 + 0.007) +
+                       R"(, 0, 0], [)" + FormatNumber(x0 + 0.007) + R"(, 0.007, 8e-7], [)" +
+                       FormatNumber(x0) + R"(, 0.007, 0]]})");
+  };
+  EXPECT_NO_THROW(ParseSceneJson(quad(40), "bad.json"));
+  const SceneError e = ErrorOf(quad(0));
+  EXPECT_THAT(e.what(), HasSubstr("not planar"));
 }
 
 TEST(SceneErrors, ZeroArea) {
