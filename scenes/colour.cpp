@@ -138,6 +138,10 @@ std::optional<Chromaticity> Mix(std::span<const double> weights,
 Rgb ToRgb(const Chromaticity& colour, double Y, double ceiling, RgbClip* clip) {
   if (clip != nullptr) *clip = {};
   if (colour.Neutral() || !(Y > 0)) return {Y, Y, Y};  // a bad value stays visible as it is
+  if (ceiling > 0 && Y >= ceiling) {  // only grey stays below the ceiling
+    if (clip != nullptr) *clip = {true, 0};
+    return {Y, Y, Y};
+  }
   const RgbSpace& s = Space();
   const double xyz[3] = {colour.x / colour.y * Y, Y, (1 - colour.x - colour.y) / colour.y * Y};
   Rgb rgb;

@@ -44,8 +44,9 @@ struct RgbClip {
 // Luminance Y in `colour` as linear RGB on the sRGB (ITU-R BT.709) primaries with
 // equal-energy white (so uncoloured is grey), whose luminance is exactly Y. A colour outside
 // the gamut is desaturated, toward white at the same luminance, just enough that no channel
-// is negative and, where `ceiling` > Y, none reaches `ceiling`: a reflectance stays below 1
-// while its luminance (what the solve conserves) is kept.
+// is negative and, where `ceiling` > 0, none exceeds about `ceiling` (grey when Y itself
+// reaches it): a reflectance stays below 1 while its luminance (what the solve conserves)
+// is kept.
 Rgb ToRgb(const Chromaticity& colour, double Y, double ceiling, RgbClip* clip = nullptr);
 
 // The inverse of ToRgb inside the gamut: the chromaticity of linear RGB `rgb` (non-negative,

@@ -22,7 +22,7 @@ enum class FaceRepair {
   kRepeated,     // repeated vertices in a row dropped; otherwise as given
   kHoles,        // holes (seams or contours) cut: triangulated, legal input, no warning
   kNonPlanar,    // out of plane beyond the tolerance: triangulated about its best-fit plane
-  kCrossing,     // crosses itself: triangulated by the even-odd rule
+  kCrossing,     // crosses or touches itself, or holes outside it: even-odd triangles
   kDegenerate,   // no area (fewer than 3 distinct points, collinear): dropped
 };
 
@@ -31,7 +31,9 @@ struct RepairedFace {
   // The face's vertices: as given (kNone) or deduplicated, in the order first met.
   std::vector<Vec3> vertices;
   // Empty: use `vertices` as one polygon (kNone, kRepeated). Otherwise the triangles,
-  // indices into `vertices`, counter-clockwise about the face's normal.
+  // indices into `vertices`, counter-clockwise about the face's normal (a simple face of
+  // more than 256 vertices comes triangulated too, as kNone: the builder's checks are
+  // quadratic in the vertex count).
   std::vector<std::array<int, 3>> triangles;
   std::string detail;  // for the warning: what was wrong, with numbers
 };

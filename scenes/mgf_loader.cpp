@@ -502,8 +502,9 @@ class MgfReader {
     ExpectArgs(e, 3, 3, "torus vc rmin rmax");
     const MgfVertex& c = AxisVertex(e);
     const double rmin = Number(e, 2), rmax = Number(e, 3);
-    if ((rmin < 0) != (rmax < 0) || rmin == 0 || rmax == 0) {
-      Fail(e, 2, "the radii must be non-zero and have the same sign");
+    // The minimum radius may be zero (the specification): the tube then meets the axis.
+    if (rmax == 0 || (rmin != 0 && (rmin < 0) != (rmax < 0))) {
+      Fail(e, 2, "the radii must have the same sign, and the outer one must not be zero");
     }
     if (!(std::fabs(rmax) > std::fabs(rmin))) Fail(e, 3, "the outer radius must exceed the inner one");
     EmitAll(e, MgfTorus(c.p, c.n, rmin, rmax));
@@ -545,7 +546,7 @@ class MgfReader {
         builder_.Warn(e.At(0), "degenerate", "face '" + name + "' dropped: " + face.detail);
         continue;
       }
-      if (placed.size() == 1 && duplicates_.Seen(face.vertices)) {
+      if (placed.size() == 1 && face.triangles.empty() && duplicates_.Seen(face.vertices)) {
         builder_.Warn(e.At(0), "duplicate-face",
                       "face '" + name + "' dropped: the same vertices as an earlier face");
         continue;

@@ -107,6 +107,8 @@ Polygons MgfTorus(const Vec3& c, const Vec3& normal, double rmin, double rmax) {
   for (int k = 0; k < kMgfCircleSegments; ++k) {
     for (int j = 0; j < kMgfTubeSegments; ++j) {
       std::vector<Vec3> quad{at(k, j), at(k + 1, j), at(k + 1, j + 1), at(k, j + 1)};
+      // With rmin 0 the tube meets the axis: the two points there are one.
+      quad.erase(std::unique(quad.begin(), quad.end()), quad.end());
       out.push_back(inward ? Reversed(quad) : quad);
     }
   }

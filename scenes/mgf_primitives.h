@@ -32,7 +32,7 @@ Polygons MgfRing(const Vec3& centre, const Vec3& normal, double rmin, double rma
 
 // A torus about `centre` and its axis `normal` (non-zero), between the radii |rmin| and
 // |rmax| from the axis; normals outward, inward when the radii are negative. The radii share
-// a sign and |rmin| < |rmax|.
+// a sign (rmin may be 0) and |rmin| < |rmax|.
 Polygons MgfTorus(const Vec3& centre, const Vec3& normal, double rmin, double rmax);
 
 // The base polygon, a copy moved `length` against its normal (`normal`, unit), and the sides

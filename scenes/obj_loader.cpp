@@ -433,7 +433,7 @@ class ObjReader {
       builder_.Warn(at, "degenerate", "face '" + f.name + "' dropped: " + face.detail);
       return;
     }
-    if (duplicates_.Seen(face.vertices)) {
+    if (face.triangles.empty() && duplicates_.Seen(face.vertices)) {
       builder_.Warn(at, "duplicate-face",
                     "face '" + f.name + "' dropped: the same vertices as an earlier face");
       return;

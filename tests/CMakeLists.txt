@@ -55,7 +55,7 @@ add_test(NAME variants_test.schedulers
          COMMAND variants_test --gtest_filter=Schedulers/*:SchedulerRegistry.*:Schedulers.*)
 set_tests_properties(variants_test.schedulers PROPERTIES LABELS "unit;parallel")
 add_test(NAME variants_test.other
-         COMMAND variants_test --gtest_filter=-All/EveryVariant.*/emitter_*:All/EveryVariant.*/transfer_*:All/EveryVariant.*/element_*:Schedulers/*:SchedulerRegistry.*:Schedulers.*)
+         COMMAND variants_test --gtest_filter=-All/EveryVariant.*/emitter_*:All/EveryVariant.*/transfer_*:All/EveryVariant.*/element_*:Schedulers/*:SchedulerRegistry.*:Schedulers.*:Smoke/*)
 set_tests_properties(variants_test.other PROPERTIES LABELS "unit;parallel")
 
 # bench/: probes, and the command line end to end.

@@ -82,12 +82,13 @@ void ExpectSolves(const Scene& scene) {
   }
 }
 
-// The specification's wall with a window: "f v1 v2 v3 v4 v5 v6 v7 v8 v5 v4".
+// The specification's wall with a window: "f v1 v2 v3 v4 v5 v6 v7 v8 v5 v4", the hole the
+// other way round.
 TEST(MgfRepair, SeamsCutHolesWithoutWarnings) {
   const Scene scene = Load(
       Box() + Vertex("v1", {-1, 0, -1}) + Vertex("v2", {1, 0, -1}) + Vertex("v3", {1, 0, 1}) +
-      Vertex("v4", {-1, 0, 1}) + Vertex("v5", {-0.5, 0, 0.5}) + Vertex("v6", {-0.5, 0, -0.5}) +
-      Vertex("v7", {0.5, 0, -0.5}) + Vertex("v8", {0.5, 0, 0.5}) +
+      Vertex("v4", {-1, 0, 1}) + Vertex("v5", {-0.5, 0, 0.5}) + Vertex("v6", {0.5, 0, 0.5}) +
+      Vertex("v7", {0.5, 0, -0.5}) + Vertex("v8", {-0.5, 0, -0.5}) +
       "o wall\nf v1 v2 v3 v4 v5 v6 v7 v8 v5 v4\no\n");
   EXPECT_TRUE(scene.warnings.empty()) << scene.warnings[0].message;
   const Surface& wall = scene.surfaces.back();
@@ -149,6 +150,26 @@ TEST(MgfRepair, OutOfGamutColoursAreDesaturatedAndRdOfOneClamped) {
   ExpectSolves(scene);
 }
 
+TEST(MgfRepair, AColouredRdOfOneIsClampedAndDesaturated) {
+  // rd 1 in a colour: clamped to 0.999, which only grey reaches.
+  const Scene scene = Load(Box() + Vertex("p", {0, 0, 0}) + Vertex("q", {1, 0, 0}) +
+                           Vertex("r", {0, 1, 0}) +
+                           "m x =\n\tc\n\t\tcxy 0.45 0.35\n\trd 1\nf p q r\n");
+  EXPECT_EQ(Warnings(scene, "reflectance-clamped"), 1u);
+  EXPECT_EQ(Warnings(scene, "gamut"), 1u);
+  const Material& m = scene.materials[scene.surfaces.back().material];
+  for (double v : m.reflectance) EXPECT_LT(v, 1);
+  EXPECT_NEAR(Luminance(m.reflectance), 0.999, 1e-12);
+}
+
+TEST(MgfRepair, AHoleOutsideItsFaceIsWarnedAbout) {
+  const Scene scene = Load(Box() + Vertex("a", {0, 0, 0}) + Vertex("b", {1, 0, 0}) +
+                           Vertex("c", {1, 1, 0}) + Vertex("d", {0, 1, 0}) +
+                           Vertex("e", {1.5, 0, 0}) + Vertex("f", {1.8, 0, 0}) +
+                           Vertex("g", {1.8, 0.3, 0}) + "fh a b c d - e f g\n");
+  EXPECT_EQ(Warnings(scene, "self-crossing"), 1u);
+}
+
 TEST(MgfRepair, SpectralColoursAreConverted) {
   // A 2856 K lamp (warm) and a red spectrum: their chromaticities, not grey.
   const Scene scene = Load(Box() + Vertex("p", {0, 0, 0}) + Vertex("q", {1, 0, 0}) +
@@ -199,6 +220,10 @@ TEST(MgfRepair, EveryPrimitiveLoadsAndSolves) {
                   Vertex("t3", {1.5, -0.5, -1.9});
   s += "sph o1 0.3\ncyl o2 0.2 o3\ncone o1 0.3 o3 0.1\nring up 0.1 0.3\ntorus up 0.4 0.6\n"
        "prism t1 t2 t3 0.5\n";
+  // A torus whose tube meets its axis (rmin 0, which the specification allows) loads too.
+  const Scene closed = Load(Box() + "v up =\n\tp 0 1 -1.5\n\tn 0 0 1\ntorus up 0 0.6\n");
+  EXPECT_TRUE(closed.warnings.empty()) << closed.warnings[0].message;
+  EXPECT_EQ(closed.surfaces.size(), 7u + kMgfCircleSegments * kMgfTubeSegments);
   const Scene scene = Load(s);
   EXPECT_TRUE(scene.warnings.empty()) << scene.warnings[0].message;
   const size_t sph = kMgfCircleSegments * kMgfSphereBands, cyl = kMgfCircleSegments,

@@ -108,6 +108,22 @@ std::vector<Case> SchedulerCases() {
   return cases;
 }
 
+// The sanitizer smoke run (scripts/sanitize): every variant with each mechanism setting it
+// uses, at 2 and 4 threads, on the small scenes only. Registered as "Smoke/..."; the normal
+// CTest tests leave it out (the All cases cover the same settings on more scenes).
+std::vector<Case> SmokeCases() {
+  std::vector<Case> cases;
+  for (const std::string& v : VariantRegistry::Names()) {
+    if (v == "sequential") continue;
+    for (const Mechanisms& m : kMechanisms) {
+      if (v == "element" && (!m.lazy_copy || !m.lures || m.queue != QueueKind::kOptimized))
+        continue;
+      for (int t : {2, 4}) cases.push_back({v, m, t, "paper", true});
+    }
+  }
+  return cases;
+}
+
 struct Outcome {
   std::vector<SurfaceResult> surfaces;
   EnergyAccount energy;
@@ -343,6 +359,12 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, EveryVariant, ::testing::ValuesIn(AllCases()),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           return param_info.param.variant + "_" + param_info.param.mech.name +
+                                  "_" + std::to_string(param_info.param.threads);
+                         });
+
+INSTANTIATE_TEST_SUITE_P(Smoke, EveryVariant, ::testing::ValuesIn(SmokeCases()),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            return param_info.param.variant + "_" + param_info.param.mech.name +
                                   "_" + std::to_string(param_info.param.threads);
