@@ -58,6 +58,14 @@ add_test(NAME variants_test.other
          COMMAND variants_test --gtest_filter=-All/EveryVariant.*/emitter_*:All/EveryVariant.*/transfer_*:All/EveryVariant.*/element_*:Schedulers/*:SchedulerRegistry.*:Schedulers.*:Smoke/*)
 set_tests_properties(variants_test.other PROPERTIES LABELS "unit;parallel")
 
+# The ThreadSanitizer smoke run (scripts/sanitize, in the README's test command): every
+# variant with each of its mechanisms at 2 and 4 threads on the small scenes.
+if(HRAD_SANITIZE MATCHES "thread")
+  add_test(NAME sanitize.variants_smoke COMMAND variants_test --gtest_filter=Smoke/*)
+  set_tests_properties(sanitize.variants_smoke PROPERTIES LABELS "sanitize"
+    ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
+endif()
+
 # bench/: probes, and the command line end to end.
 hrad_add_test(harness_probe_test hrad_bench)
 hrad_add_test(cli_test nlohmann_json::nlohmann_json)
