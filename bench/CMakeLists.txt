@@ -15,6 +15,7 @@ add_library(hrad_bench STATIC
   regression_command.cpp
   regression_compare.cpp
   regression_measure.cpp
+  stress_command.cpp
   result_json.cpp
   time_account_report.cpp
   sweep_command.cpp

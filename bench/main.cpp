@@ -21,6 +21,7 @@
 #include "bench/time_account_report.h"
 #include "variants/arena.h"
 #include "bench/regression_command.h"
+#include "bench/stress_command.h"
 #include "bench/sweep_command.h"
 #include "variants/registry.h"
 #include "scenes/builtin.h"
@@ -306,6 +307,9 @@ int Main(int argc, char** argv) {
   RegressArgs regress;
   CLI::App* cmd_regress = AddRegressCommand(app, &regress);
 
+  StressArgs stress;
+  CLI::App* cmd_stress = AddStressCommand(app, &stress);
+
   AccuracyArgs accuracy;
   CLI::App* cmd_accuracy = app.add_subcommand(
       "accuracy", "Error against the exact answer or a converged reference, versus time, over "
@@ -355,6 +359,7 @@ int Main(int argc, char** argv) {
     if (cmd_accuracy->parsed()) return RunAccuracy(accuracy);
     if (cmd_sweep->parsed()) return RunSweepCommand(sweep);
     if (cmd_regress->parsed()) return RunRegressCommand(regress);
+    if (cmd_stress->parsed()) return RunStressCommand(stress);
     return RunScenes();
   } catch (const SceneError& e) {
     std::fprintf(stderr, "hrad: error: %s\n", e.what());

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "scenes/json_locator.h"
+#include "scenes/scene_text.h"
 
 namespace hrad {
 namespace {
@@ -271,21 +272,7 @@ Scene ParseSceneJson(const std::string& text, const std::string& filename) {
 }
 
 Scene LoadSceneJson(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw SceneError({path}, "is a directory, not a scene file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw SceneError(
-        {path}, std::string("cannot open scene file: ") +
-                    (std::filesystem::exists(path, ec) ? std::strerror(error) : "no such file"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw SceneError({path}, "cannot read scene file");
-  return ParseSceneJson(text.str(), path);
+  return ParseSceneJson(ReadSceneText(path, "scene file", {path}), path);
 }
 
 }  // namespace hrad

@@ -16,6 +16,15 @@ namespace fs = std::filesystem;
 std::string ReadSceneText(const std::string& path, const std::string& what, const SourceLoc& loc) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw SceneError(loc, "cannot open " + what + ": is a directory");
+  // A device or a pipe (/dev/zero, a FIFO) could give endless text or none: only files.
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
+    throw SceneError(loc, "cannot open " + what + ": not a regular file");
+  }
+  if (const auto size = fs::file_size(path, ec); !ec && size > kMaxSceneTextBytes) {
+    throw SceneError(loc, "cannot open " + what + ": " + std::to_string(size >> 20) +
+                              " MiB, more than the " + std::to_string(kMaxSceneTextBytes >> 20) +
+                              " MiB a scene file may have");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int error = errno;

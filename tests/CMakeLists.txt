@@ -66,6 +66,11 @@ if(HRAD_SANITIZE MATCHES "thread")
     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
 endif()
 
+# Fuzzing: the targets' bodies, and every seed and crash input replayed in the normal suite.
+add_subdirectory(fuzz)
+hrad_add_test(fuzz_inputs_test hrad_variants hrad_fuzz_entries)
+target_compile_definitions(fuzz_inputs_test PRIVATE HRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # bench/: probes, and the command line end to end.
 hrad_add_test(harness_probe_test hrad_bench)
 hrad_add_test(cli_test nlohmann_json::nlohmann_json)
@@ -86,6 +91,9 @@ hrad_add_test(figures_test nlohmann_json::nlohmann_json)
 
 # bench/: the regression check (its rules, and the command end to end with a slowdown).
 hrad_add_test(regression_compare_test hrad_bench hrad_variants)
+hrad_add_test(stress_cli_test nlohmann_json::nlohmann_json)
+target_compile_definitions(stress_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
+add_dependencies(stress_cli_test hrad)
 hrad_add_test(regression_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(regression_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(regression_cli_test hrad)

@@ -1,0 +1,80 @@
+// `hrad stress` end to end: a few real random parallel solves pass; a solve that crashes,
+// hangs or gains energy is caught, named, and printed with the command that reproduces it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/hrad_command.h"
+
+namespace hrad {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using testing::Hrad;
+
+fs::path Dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_stress_cli_test" / info->name();
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A stand-in for hrad: a shell script that runs `body` for every parallel solve and passes
+// sequential ones (no --variant) to the real hrad.
+std::string FakeHrad(const std::string& body) {
+  const fs::path path = Dir() / "fake-hrad";
+  std::ofstream(path) << "#!/bin/sh\ncase \" $* \" in *' --variant '*) " << body
+                      << " ;; *) exec " << HRAD_BINARY << " \"$@\" ;; esac\n";
+  fs::permissions(path, fs::perms::owner_all);
+  return path.string();
+}
+
+TEST(StressCommand, RandomParallelSolvesPass) {
+  const std::string json = (Dir() / "stress.json").string();
+  const auto r = Hrad("stress 6 --seed 3 --json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("6 runs (seed 3)"));
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_EQ(j["passed"], 6);
+  EXPECT_EQ(j["failures"].size(), 0u);
+}
+
+TEST(StressCommand, ACrashIsNamedWithItsCommand) {
+  const auto r = Hrad("stress 2 --hrad " + FakeHrad("kill -SEGV $$"));
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("run 0 FAILED (crash): killed by signal 11"));
+  EXPECT_THAT(r.output, HasSubstr("reproduce: "));
+  EXPECT_THAT(r.output, HasSubstr("--variant"));
+  EXPECT_THAT(r.output, HasSubstr("2 crashes"));
+}
+
+TEST(StressCommand, AHangIsCaughtByTheWatchdog) {
+  const auto r = Hrad("stress 1 --timeout 1 --hrad " + FakeHrad("sleep 30"));
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("FAILED (hang): no result after 1 s"));
+}
+
+TEST(StressCommand, EnergyCreatedBeyondTheSequentialSolveFails) {
+  // The parallel "solve" writes a result whose absorbed light exceeds what was emitted.
+  const std::string out = (Dir() / "bad.json").string();
+  const std::string script =
+      "for a; do [ \"$prev\" = --json ] && out=\"$a\"; prev=\"$a\"; done; "
+      "printf '{\"stats\": {\"convergence\": 1, \"elements\": 1}, \"energy\": {\"emitted\": "
+      "[1, 1, 1], \"absorbed\": [1.5, 1, 1], \"unshot\": [0, 0, 0]}, \"surfaces\": []}' > \"$out\"";
+  const auto r = Hrad("stress 1 --hrad " + FakeHrad(script));
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("FAILED (energy_gained): created 50 % of the emitted energy"));
+}
+
+TEST(StressCommand, BadUsage) {
+  EXPECT_EQ(Hrad("stress 0").status, 2);
+  EXPECT_EQ(Hrad("stress").status, 2);
+}
+
+}  // namespace
+}  // namespace hrad
