@@ -8,6 +8,7 @@ add_library(hrad_bench STATIC
   child_process.cpp
   harness_probe.cpp
   machine_load.cpp
+  memory_budget.cpp
   mesh_export.cpp
   output_file.cpp
   papi_counters.cpp

@@ -2,6 +2,7 @@
 // status 2 and write nothing; internal failures exit with 1.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <iostream>
@@ -14,6 +15,7 @@
 
 #include "bench/accuracy_command.h"
 #include "bench/harness_probe.h"
+#include "bench/memory_budget.h"
 #include "bench/mesh_export.h"
 #include "bench/output_file.h"
 #include "bench/papi_counters.h"
@@ -48,6 +50,7 @@ struct SolveArgs {
   std::string json_out, ply_out, png_out;
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
   int width = 640, height = 480, samples = 2;
+  double max_memory_gib = 0;  // 0: kDefaultMemoryShare of the machine's (cgroup's) memory
   bool quiet = false;
   bool verbose = false;
 };
@@ -119,6 +122,18 @@ int RunSolve(SolveArgs a) {
   if (a.width < 1 || a.height < 1 || a.width > 16384 || a.height > 16384)
     throw UsageError("--width and --height must be in [1, 16384]");
   if (a.samples < 1 || a.samples > 16) throw UsageError("--samples must be in [1, 16]");
+  // The element budget: --max-elements, and what fits in the memory the solve may use.
+  if (!(a.max_memory_gib >= 0)) throw UsageError("--max-memory must be >= 0 (GiB; 0: automatic)");
+  const uint64_t machine = MemoryLimitBytes();
+  const uint64_t memory_budget =
+      a.max_memory_gib > 0 ? static_cast<uint64_t>(a.max_memory_gib * (1ULL << 30))
+                           : static_cast<uint64_t>(kDefaultMemoryShare * machine);
+  const int64_t fits = memory_budget > 0 ? ElementsInBytes(memory_budget, a.options.order) : 0;
+  bool memory_bound = false;
+  if (fits > 0 && fits < a.options.max_elements) {
+    a.options.max_elements = std::max<int64_t>(fits, 1);
+    memory_bound = true;
+  }
 
   std::unique_ptr<Variant> variant = VariantRegistry::Create(a.variant);
   if (!variant) {
@@ -188,7 +203,23 @@ int RunSolve(SolveArgs a) {
   run.pinned = probe.pinned();
   const std::string papi_error = probe.papi_error();
   run.papi = PapiJson(papi_error.empty() ? probe.papi() : std::vector<PapiValues>{}, papi_error);
-  if (json_h >= 0) outputs.Write(json_h, ResultJson(solver, vstats, run).dump(1) + "\n");
+  if (json_h >= 0) {
+    nlohmann::json j = ResultJson(solver, vstats, run);
+    j["config"]["max_elements"] = a.options.max_elements;
+    j["config"]["memory_budget_bytes"] = memory_budget;
+    // Complete: converged to the target with the refinement epsilon asked for. A guard that
+    // stopped it is said, and the statistics are those of where it stopped.
+    nlohmann::json because = nlohmann::json::array();
+    if (stats.stopped_at_max_shots) because.push_back("stopped at --max-shots before convergence");
+    if (stats.element_budget_reached) {
+      because.push_back(memory_bound ? "memory budget reached: refinement stopped early"
+                                     : "element budget (--max-elements) reached: refinement "
+                                       "stopped early");
+    }
+    j["complete"] = because.empty();
+    j["incomplete_because"] = because;
+    outputs.Write(json_h, j.dump(1) + "\n");
+  }
   if (png_h >= 0 || ply_h >= 0) {
     const Camera camera = camera_override.value_or(
         solver.scene().camera.value_or(DefaultCamera(solver.scene())));
@@ -214,9 +245,20 @@ int RunSolve(SolveArgs a) {
   if (a.verbose && !a.quiet) PrintTimeAccount(stderr, AccountTime(vstats, CyclesPerSecond()));
   if (stats.stopped_at_max_shots)
     std::fprintf(stderr, "hrad: warning: stopped at --max-shots before the convergence target\n");
-  if (stats.element_budget_reached)
-    std::fprintf(stderr, "hrad: warning: element budget (--max-elements) reached; refinement "
-                         "stopped early, accuracy is below what epsilon asks\n");
+  if (stats.element_budget_reached) {
+    if (memory_bound) {
+      std::fprintf(stderr,
+                   "hrad: warning: memory budget reached (%lld elements, %.3g GiB of %s); "
+                   "refinement stopped early, accuracy is below what epsilon asks (raise "
+                   "--max-memory or --epsilon)\n",
+                   static_cast<long long>(a.options.max_elements),
+                   static_cast<double>(memory_budget) / (1ULL << 30),
+                   a.max_memory_gib > 0 ? "--max-memory" : "half the machine's memory");
+    } else {
+      std::fprintf(stderr, "hrad: warning: element budget (--max-elements) reached; refinement "
+                           "stopped early, accuracy is below what epsilon asks\n");
+    }
+  }
   return 0;
 }
 
@@ -287,6 +329,9 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   cmd_solve->add_option("--max-shots", solve.options.max_shots, "Shooting iterations budget")
       ->capture_default_str();
+  cmd_solve->add_option("--max-memory", solve.max_memory_gib,
+                        "GiB the mesh may take (0: half the machine's or cgroup's memory); "
+                        "refinement stops there, reported");
   cmd_solve->add_option("--json", solve.json_out, "Write the result JSON here");
   cmd_solve->add_option("--ply", solve.ply_out, "Write the leaf mesh (PLY, vertex colours)");
   cmd_solve->add_option("--png", solve.png_out, "Render the solution to a PNG");

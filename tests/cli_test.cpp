@@ -74,6 +74,28 @@ TEST(Cli, SolveWritesResultPictureAndMesh) {
   EXPECT_EQ(Read(ply).substr(0, 4), "ply\n");
 }
 
+// A refinement too fine for the memory it may use stops refining, says why on stderr and in
+// the JSON (complete: false), and still converges and writes its results: exit status 0.
+TEST(Cli, AMemoryBudgetStopsRefinementCleanly) {
+  const fs::path json = Dir() / "budget.json";
+  const CommandRun r =
+      Hrad("solve cornell --epsilon 1e-5 --max-memory 0.0001 --json " + json.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("memory budget reached"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(Read(json));
+  EXPECT_FALSE(j["complete"].get<bool>());
+  EXPECT_EQ(j["incomplete_because"][0], "memory budget reached: refinement stopped early");
+  EXPECT_TRUE(j["stats"]["element_budget_reached"].get<bool>());
+  // 0.0001 GiB at 352 bytes a second-order element (twice its stride).
+  EXPECT_EQ(j["config"]["max_elements"], 107374 / 352);
+  EXPECT_LE(j["stats"]["elements"].get<int64_t>(), j["config"]["max_elements"].get<int64_t>());
+  EXPECT_GE(j["stats"]["convergence"].get<double>(), 0.999);
+  // Without a budget in the way: complete.
+  ASSERT_EQ(Hrad("solve cornell -q --json " + json.string()).status, 0);
+  EXPECT_TRUE(nlohmann::json::parse(Read(json))["complete"].get<bool>());
+  EXPECT_EQ(Hrad("solve cornell --max-memory -1").status, 2);
+}
+
 TEST(Cli, OrderSeedIsRecorded) {
   const fs::path json = Dir() / "seeded.json";
   const CommandRun r = Hrad("solve cornell -q --epsilon 1e-2 --order-seed 5 --json " + json.string());
