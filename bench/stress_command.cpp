@@ -27,9 +27,12 @@ namespace fs = std::filesystem;
 struct Draw {
   std::string scene;
   int order = 1;
-  bool fixed_mesh = true;  // epsilon 1: the mesh is the geometry's, the answer comparable
+  // Epsilon 1: the mesh is the geometry's and the answer comparable; converged far enough
+  // (0.99999, as the variants test) that the shooting order no longer moves dim faces (at
+  // 0.999 a Cornell block face moves 3.5 % with the order of 9 threads).
+  bool fixed_mesh = true;
   double epsilon = 1;
-  double convergence = 0.999;
+  double convergence = 0.99999;
   std::string variant, arena, queue, scheduler;
   int threads = 2;
   bool lazy_copy = true, lures = true;
@@ -86,7 +89,9 @@ Draw MakeDraw(uint64_t seed, int run) {
   Draw d;
   d.scene = RandomScene(rng);
   d.order = Pick(rng, std::vector<int>{1, 1, 2, 2, 3});
-  d.fixed_mesh = std::uniform_real_distribution<double>(0, 1)(rng) < 0.6;
+  // The office floor's 5,000 surfaces take thousands of shots to 0.99999: refined only.
+  d.fixed_mesh = std::uniform_real_distribution<double>(0, 1)(rng) < 0.6 &&
+                 d.scene.rfind("office-floor", 0) != 0;
   if (!d.fixed_mesh) {
     d.epsilon = Pick(rng, std::vector<double>{1e-2, 3e-3, 1e-3});
     d.convergence = Pick(rng, std::vector<double>{0.9, 0.99});

@@ -111,17 +111,28 @@ RepairedFace RepairFace(std::span<const std::vector<Vec3>> contours) {
   const auto near = [&](int i, int j) {
     return i == j || Length(unique[i] - unique[j]) <= kCoincidentTolerance * d;
   };
+  // Small faces (nearly all) look their points up linearly; large ones in a map.
+  const bool small = all.size() <= 16;
+  const auto index_of = [&](const Vec3& p) {
+    if (small) {
+      for (size_t i = 0; i < unique.size(); ++i)
+        if (unique[i] == p) return static_cast<int>(i);
+      unique.push_back(p);
+      return static_cast<int>(unique.size()) - 1;
+    }
+    const auto [it, added] = by_position.try_emplace({p.x, p.y, p.z}, static_cast<int>(unique.size()));
+    if (added) unique.push_back(p);
+    return it->second;
+  };
   for (const auto& c : contours) {
     std::vector<int> loop;
     for (const Vec3& p : c) {
-      const auto [it, added] =
-          by_position.try_emplace({p.x, p.y, p.z}, static_cast<int>(unique.size()));
-      if (added) unique.push_back(p);
-      if (!loop.empty() && near(it->second, loop.back())) {
+      const int i = index_of(p);
+      if (!loop.empty() && near(i, loop.back())) {
         repeated = true;
         continue;
       }
-      loop.push_back(it->second);
+      loop.push_back(i);
     }
     while (loop.size() > 1 && near(loop.front(), loop.back())) {
       loop.pop_back();
