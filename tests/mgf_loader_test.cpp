@@ -15,6 +15,7 @@
 #include <string>
 
 #include "scenes/load.h"
+#include "tests/test_files.h"
 
 namespace hrad {
 namespace {
@@ -25,18 +26,10 @@ using ::testing::StartsWith;
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string TestDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_mgf_loader_test" / info->name();
-  fs::create_directories(dir);
-  return dir.string();
-}
+std::string TestDir() { return testing::TestDir("hrad_mgf_loader_test"); }
 
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path path = fs::path(TestDir()) / name;
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path.string();
+  return testing::WriteTestFile("hrad_mgf_loader_test", name, text);
 }
 
 Scene Load(const std::string& text) { return LoadSceneMgf(Write("scene.mgf", text)); }
@@ -78,8 +71,7 @@ const std::string kSquare = kTriangle + Vertex("s", {1, 1, 1});
 
 // How many of the scene's warnings are of `kind`.
 size_t Warnings(const Scene& scene, const std::string& kind) {
-  return static_cast<size_t>(std::count_if(scene.warnings.begin(), scene.warnings.end(),
-                                           [&](const SceneWarning& w) { return w.kind == kind; }));
+  return testing::CountWarnings(scene, kind);
 }
 
 const Surface& Named(const Scene& scene, const std::string& name) {

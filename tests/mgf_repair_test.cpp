@@ -14,6 +14,7 @@
 #include "scenes/colour.h"
 #include "scenes/mgf_loader.h"
 #include "scenes/polygon.h"
+#include "tests/test_files.h"
 #include "tests/test_scenes.h"
 
 namespace hrad {
@@ -23,18 +24,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 constexpr double kPi = 3.14159265358979323846;
 
-std::string TestDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_mgf_repair_test" / info->name();
-  fs::create_directories(dir);
-  return dir.string();
-}
-
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path path = fs::path(TestDir()) / name;
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path.string();
+  return testing::WriteTestFile("hrad_mgf_repair_test", name, text);
 }
 
 Scene Load(const std::string& text) { return LoadSceneMgf(Write("scene.mgf", text)); }
@@ -47,8 +38,7 @@ std::string Vertex(const std::string& name, const Vec3& p) {
 }
 
 size_t Warnings(const Scene& scene, const std::string& kind) {
-  return static_cast<size_t>(std::count_if(scene.warnings.begin(), scene.warnings.end(),
-                                           [&](const SceneWarning& w) { return w.kind == kind; }));
+  return testing::CountWarnings(scene, kind);
 }
 
 double Luminance(const Rgb& c) {
@@ -70,17 +60,7 @@ std::string Box() {
   return s;
 }
 
-// Solves coarsely: finished, converged, and no energy gained in the closed box.
-void ExpectSolves(const Scene& scene) {
-  SolveOptions o;
-  o.epsilon = 0.05;
-  o.convergence = 0.9;
-  const auto r = testing::Solve(scene, o);
-  EXPECT_GE(r.stats.convergence, 0.9);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], r.energy.emitted[c] * (1 + 1e-3));
-  }
-}
+void ExpectSolves(const Scene& scene) { testing::ExpectSolvesWithoutGain(scene); }
 
 // The specification's wall with a window: "f v1 v2 v3 v4 v5 v6 v7 v8 v5 v4", the hole the
 // other way round.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "scenes/obj_loader.h"
+#include "tests/test_files.h"
 #include "tests/test_scenes.h"
 
 namespace hrad {
@@ -19,16 +20,11 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 std::string Write(const std::string& name, const std::string& text) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_obj_repair_test" / info->name();
-  fs::create_directories(dir);
-  std::ofstream(dir / name, std::ios::binary) << text;
-  return (dir / name).string();
+  return testing::WriteTestFile("hrad_obj_repair_test", name, text);
 }
 
 size_t Warnings(const Scene& scene, const std::string& kind) {
-  return static_cast<size_t>(std::count_if(scene.warnings.begin(), scene.warnings.end(),
-                                           [&](const SceneWarning& w) { return w.kind == kind; }));
+  return testing::CountWarnings(scene, kind);
 }
 
 std::string V(double x, double y, double z) {
@@ -52,16 +48,7 @@ Scene Load(const std::string& obj) {
   return LoadSceneObj(Write("room.obj", obj));
 }
 
-void ExpectSolves(const Scene& scene) {
-  SolveOptions o;
-  o.epsilon = 0.05;
-  o.convergence = 0.9;
-  const auto r = testing::Solve(scene, o);
-  EXPECT_GE(r.stats.convergence, 0.9);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], r.energy.emitted[c] * (1 + 1e-3));
-  }
-}
+void ExpectSolves(const Scene& scene) { testing::ExpectSolvesWithoutGain(scene); }
 
 TEST(ObjRepair, NearPlanarQuadsFromSinglePrecisionLoadUntouched) {
   // A table top 30 m from the origin whose corner moved by a float's rounding there.

@@ -108,6 +108,19 @@ inline Solved Solve(Scene scene, const SolveOptions& options) {
   return out;
 }
 
+// Solves coarsely (epsilon 0.05, convergence 0.9): it must converge and, the scene being
+// closed or open, create no energy (within 1e-3).
+inline void ExpectSolvesWithoutGain(const Scene& scene) {
+  SolveOptions o;
+  o.epsilon = 0.05;
+  o.convergence = 0.9;
+  const Solved r = Solve(scene, o);
+  EXPECT_GE(r.stats.convergence, 0.9);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], r.energy.emitted[c] * (1 + 1e-3));
+  }
+}
+
 inline double RelativeError(double got, double want) {
   return std::abs(got - want) / std::abs(want);
 }
