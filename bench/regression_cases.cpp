@@ -220,6 +220,12 @@ RegressionCases ParseRegressionCases(std::string_view text, const std::string& s
     const JsonLocator::Position p = JsonLocator(text).AtOffset(e.byte > 0 ? e.byte - 1 : 0);
     throw RegressionCasesError(source + ":" + std::to_string(p.line) + ":" +
                                std::to_string(p.column) + ": not valid JSON");
+  } catch (const json::exception&) {  // a number past a double's range (out_of_range.406)
+    const JsonLocator locator(text);
+    const size_t at = locator.overflows().empty() ? 0 : locator.overflows()[0].begin;
+    const JsonLocator::Position p = locator.AtOffset(at);
+    throw RegressionCasesError(source + ":" + std::to_string(p.line) + ":" +
+                               std::to_string(p.column) + ": a number too large for a double");
   }
   return parser.Parse(root);
 }

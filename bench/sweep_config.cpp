@@ -414,6 +414,12 @@ SweepConfig ParseSweepConfig(std::string_view text, const std::string& source,
     const JsonLocator::Position p = locator.AtOffset(e.byte > 0 ? e.byte - 1 : 0);
     throw SweepConfigError(source + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) +
                            ": not valid JSON");
+  } catch (const json::exception&) {  // a number past a double's range (out_of_range.406)
+    const JsonLocator locator(text);
+    const size_t at = locator.overflows().empty() ? 0 : locator.overflows()[0].begin;
+    const JsonLocator::Position p = locator.AtOffset(at);
+    throw SweepConfigError(source + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) +
+                           ": a number too large for a double");
   }
   Parser parser(text, source, base_dir, nproc);
   return parser.Parse(root);

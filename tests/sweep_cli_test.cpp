@@ -77,6 +77,9 @@ TEST(SweepCli, BadConfigsExit2WithTheJsonPath) {
   ExpectRejected("solve.json", "{" + ok + R"(, "solve": {"convergence": 1.5}})",
                  ": /solve/convergence: expected a number in [0, 1)");
   ExpectRejected("syntax.json", "{" + ok + ",}", "not valid JSON");
+  // Found by the sweep_config fuzzer: a number past a double's range was an internal error.
+  ExpectRejected("overflow.json", "{" + ok + R"(, "repetitions": 1e999})",
+                 "a number too large for a double");
   const CommandRun missing =
       Hrad("sweep " + (Dir() / "none.json").string() + " --out " + (Dir() / "out-none").string());
   EXPECT_EQ(missing.status, 2) << missing.output;
