@@ -198,6 +198,35 @@ std::string Check(const Draw& d, const nlohmann::json& run, const nlohmann::json
   return "";
 }
 
+// The sequential solver is itself order-sensitive (README, "Known problems"): a result that
+// one of kOrderSeeds reordered sequential solves reaches too is the core's, not the
+// variant's. True if `run` lies within the envelope of `seeds` (energy created at most
+// theirs + 1e-3; on the fixed mesh every surface with 1e-3 of a channel's power within
+// [min - 2 %, max + 2 %] of theirs).
+constexpr int kOrderSeeds = 8;
+
+bool WithinOrderings(const Draw& d, const nlohmann::json& run, const std::vector<nlohmann::json>& seeds) {
+  double most = -INFINITY;
+  for (const auto& s : seeds) most = std::fmax(most, EnergyGain(s));
+  if (EnergyGain(run) > std::fmax(0.0, most) + 1e-3) return false;
+  if (!d.fixed_mesh) return true;
+  const auto& got = run["surfaces"];
+  for (size_t i = 0; i < got.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      double lo = INFINITY, hi = -INFINITY, total = 0;
+      for (const auto& s : seeds) {
+        const double v = s["surfaces"][i]["radiosity"][c];
+        lo = std::fmin(lo, v);
+        hi = std::fmax(hi, v);
+      }
+      for (const auto& x : seeds[0]["surfaces"]) total += x["area"].get<double>() * x["radiosity"][c].get<double>();
+      const double v = got[i]["radiosity"][c], a = got[i]["area"];
+      if (a * hi >= 1e-3 * total && !(v >= 0.98 * lo && v <= 1.02 * hi)) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 CLI::App* AddStressCommand(CLI::App& app, StressArgs* args) {
@@ -234,6 +263,7 @@ int RunStressCommand(const StressArgs& args) {
   std::map<std::string, std::string> references;  // sequential settings -> its JSON
   int passed = 0;
   double core_gain = 0;  // the most energy any sequential reference created
+  int order_dependent = 0;  // off the paper-order answer, within sequential reorderings
   for (int k = 0; k < args.runs; ++k) {
     const Draw d = MakeDraw(args.seed, k);
     const std::string run_json = (dir / ("run-" + std::to_string(k) + ".json")).string();
@@ -266,6 +296,29 @@ int RunStressCommand(const StressArgs& args) {
         core_gain = std::fmax(core_gain, EnergyGain(ReadJson(ref_json)));
       }
       why = Check(d, result, ReadJson(it->second), &kind);
+      if (kind == "energy_gained" || kind == "disagreement") {
+        // Does the sequential solver, reordered, get there too?
+        std::vector<nlohmann::json> seeds{ReadJson(it->second)};
+        for (int seed = 1; seed <= kOrderSeeds; ++seed) {
+          std::vector<std::string> reordered = SolveArgv(hrad, d, true, "");
+          const std::string seed_json = (dir / ("order-" + std::to_string(seed) + ".json")).string();
+          reordered.back() = "-q";
+          reordered[reordered.size() - 2] = seed_json;
+          reordered.insert(reordered.end() - 3, {"--order-seed", std::to_string(seed)});
+          if (!RunChild(reordered, args.timeout).ok()) break;
+          seeds.push_back(ReadJson(seed_json));
+        }
+        if (seeds.size() == kOrderSeeds + 1 && WithinOrderings(d, result, seeds)) {
+          ++order_dependent;
+          if (!args.quiet) {
+            std::fprintf(stderr, "stress: run %d is order-dependent, not a failure (%s; the "
+                                 "sequential solver reordered gets there too): %s\n",
+                         k, why.c_str(), QuotedCommand(argv).c_str());
+          }
+          kind.clear();
+          why.clear();
+        }
+      }
     }
     if (why.empty()) {
       ++passed;
@@ -288,11 +341,11 @@ int RunStressCommand(const StressArgs& args) {
     return it == failures_by_kind.end() ? 0 : it->second;
   };
   std::printf("stress: %d runs (seed %llu) in %.0f s: %d passed, %d hangs, %d crashes, %d not "
-              "converged, %d energy gains, %d disagreements (%zu sequential references; the "
-              "most energy one created: %.3g %%)\n",
+              "converged, %d energy gains, %d disagreements; %d order-dependent (%zu sequential "
+              "references; the most energy one created: %.3g %%)\n",
               args.runs, static_cast<unsigned long long>(args.seed), seconds, passed,
               count("hang"), count("crash"), count("not_converged"), count("energy_gained"),
-              count("disagreement"), references.size(), 100 * core_gain);
+              count("disagreement"), order_dependent, references.size(), 100 * core_gain);
   if (json_h >= 0) {
     nlohmann::json j = {{"runs", args.runs},         {"seed", args.seed},
                         {"seconds", seconds},        {"passed", passed},
@@ -300,6 +353,7 @@ int RunStressCommand(const StressArgs& args) {
                         {"not_converged", count("not_converged")},
                         {"energy_gains", count("energy_gained")},
                         {"disagreements", count("disagreement")},
+                        {"order_dependent", order_dependent},
                         {"sequential_references", references.size()},
                         {"sequential_energy_gain_max", core_gain},
                         {"failures", failures},      {"date", UtcTimestamp()}};
