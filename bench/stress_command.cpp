@@ -111,8 +111,10 @@ Draw MakeDraw(uint64_t seed, int run) {
   return d;
 }
 
+// The child solve of draw `d`: its parallel run, or (`sequential`) the sequential solve of
+// the same settings, reordered by `order_seed` when it is not 0.
 std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool sequential,
-                                   const std::string& json) {
+                                   const std::string& json, int order_seed = 0) {
   std::vector<std::string> argv{hrad,          "solve",         d.scene,
                                 "--order",     std::to_string(d.order),
                                 "--epsilon",   Num(d.epsilon),  "--convergence",
@@ -124,6 +126,9 @@ std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool 
       argv.insert(argv.end(), {"--lazy-copy", d.lazy_copy ? "on" : "off", "--lures",
                                d.lures ? "on" : "off", "--queue", d.queue});
     }
+  }
+  if (sequential && order_seed != 0) {
+    argv.insert(argv.end(), {"--order-seed", std::to_string(order_seed)});
   }
   argv.insert(argv.end(), {"--json", json, "-q"});
   return argv;
@@ -300,12 +305,8 @@ int RunStressCommand(const StressArgs& args) {
         // Does the sequential solver, reordered, get there too?
         std::vector<nlohmann::json> seeds{ReadJson(it->second)};
         for (int seed = 1; seed <= kOrderSeeds; ++seed) {
-          std::vector<std::string> reordered = SolveArgv(hrad, d, true, "");
           const std::string seed_json = (dir / ("order-" + std::to_string(seed) + ".json")).string();
-          reordered.back() = "-q";
-          reordered[reordered.size() - 2] = seed_json;
-          reordered.insert(reordered.end() - 3, {"--order-seed", std::to_string(seed)});
-          if (!RunChild(reordered, args.timeout).ok()) break;
+          if (!RunChild(SolveArgv(hrad, d, true, seed_json, seed), args.timeout).ok()) break;
           seeds.push_back(ReadJson(seed_json));
         }
         if (seeds.size() == kOrderSeeds + 1 && WithinOrderings(d, result, seeds)) {
