@@ -16,6 +16,10 @@ set(HRAD_SANITIZE "" CACHE STRING "Sanitizers: address, undefined, thread (comma
 option(HRAD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset, scripts/fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+# Source paths in the binary (assertion messages, debug information) relative to the checkout:
+# a clone elsewhere builds the same bytes, so its data lies where this one's does (the
+# regression check's simulated cache misses moved with the length of the checkout's path).
+add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=)
 if(HRAD_NATIVE)
   add_compile_options(-march=native)
 endif()

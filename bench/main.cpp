@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cmath>
 #include <iostream>
@@ -274,7 +275,7 @@ int RunScenes() {
   return 0;
 }
 
-int Main(int argc, char** argv) {
+[[gnu::noinline]] int Main(int argc, char** argv) {
   CLI::App app{"hrad: parallel hierarchical wavelet radiosity, benchmark and profiling harness"};
   app.require_subcommand(1);
   app.set_version_flag("--version", HRAD_VERSION);
@@ -427,4 +428,19 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace hrad
 
-int main(int argc, char** argv) { return hrad::Main(argc, argv); }
+// The main thread's stack begins below argv and the environment, so where its frames fall
+// within a cache way moved with their length: the checkout's path, the user's variables. A
+// solve's scratch on that stack then shared cache sets with different heap arrays, and the
+// simulated D1 misses of one binary on one input moved by 7 % with 2 KB of environment (and
+// by 10 % between this VM and CI, past the regression check's threshold). Padding the stack to
+// a fixed offset within 64 KiB (the simulated last level's set period; a multiple of every
+// L1's) takes that out, and the same for the native timings' alignment effects (Mytkowicz et
+// al., "Producing wrong data without doing anything obviously wrong!", ASPLOS 2009).
+int main(int argc, char** argv) {
+  constexpr uintptr_t kPeriod = 64 * 1024;
+  char here;
+  const uintptr_t offset = reinterpret_cast<uintptr_t>(&here) % kPeriod;
+  char* pad = static_cast<char*>(__builtin_alloca(offset + 1));
+  asm volatile("" : : "r"(pad) : "memory");  // keep the pad
+  return hrad::Main(argc, argv);
+}

@@ -99,16 +99,19 @@ class Measurer {
         if (s.error.empty()) TimedRun(s);
       }
     }
-    for (CaseState& s : states_) {
+    const CachegrindStage stage = MakeCachegrindStage();
+    for (size_t i = 0; i < states_.size(); ++i) {
+      CaseState& s = states_[i];
       if (!s.error.empty()) continue;
       if (s.c->kind == CaseKind::kSequential && s.c->cachegrind)
-        CachegrindRun(s, SolveArgv(*s.c, "cachegrind"));
+        CachegrindRun(s, StagedSolveArgv(stage, *s.c, i));
       if (s.c->kind == CaseKind::kMicro) {
         if (setup_.micro.empty()) {
           s.error = "hrad_micro is not built (the micro suite: HRAD_BUILD_BENCHMARKS)";
           continue;
         }
-        CachegrindRun(s, {setup_.micro, "--benchmark_filter=^" + s.c->micro + "(/|$)"});
+        CachegrindRun(s, {stage.Place("micro", setup_.micro, /*copy=*/true),
+                          "--benchmark_filter=^" + s.c->micro + "(/|$)"});
       }
     }
     json micro_json = nullptr;
@@ -161,6 +164,61 @@ class Measurer {
          {std::string("--variant"), c.variant, std::string("--threads"), std::to_string(c.threads),
           std::string("--json"), Scratch(c, tag + ".json"), std::string("-q")})
       argv.push_back(a);
+    return argv;
+  }
+
+  // Where the cachegrind runs find their binaries, scenes and output: a fresh directory whose
+  // path has the same length on every machine (/tmp/hrad-cg-XXXXXX), holding copies of the
+  // binaries and links to the scenes' folders. The simulated misses depend on where the
+  // thread-local blocks and the heap fall within a cache way, and that moved with the length
+  // of the binary's own path (the dynamic loader keeps it before them) and of every path a
+  // solve keeps: one binary on one input had 1,933,154 D1 misses from /tmp/hrad-cg-bbbbbb/
+  // and 2,019,411 (+4.5 %) from /tmp/q/; a clone elsewhere saw +10 % on another case and
+  // failed the check. A link is not enough for the binary (the loader sees the target's
+  // path). Removed when the run ends.
+  struct CachegrindStage {
+    std::string dir;  // "" when /tmp is not writable: the real paths are used
+    // `target` copied (copy) or linked into the stage as `name`; `target` itself on failure.
+    std::string Place(const std::string& name, const std::string& target, bool copy) const {
+      if (dir.empty()) return target;
+      const fs::path placed = fs::path(dir) / name;
+      std::error_code ec;
+      fs::remove(placed, ec);
+      if (copy)
+        fs::copy_file(target, placed, ec);
+      else
+        fs::create_symlink(target, placed, ec);
+      return ec ? target : placed.string();
+    }
+    ~CachegrindStage() {
+      std::error_code ec;
+      if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+  };
+
+  static CachegrindStage MakeCachegrindStage() {
+    char name[] = "/tmp/hrad-cg-XXXXXX";
+    CachegrindStage stage;
+    if (mkdtemp(name) != nullptr) stage.dir = name;
+    return stage;
+  }
+
+  // The case's solve, as SolveArgv, through the stage: the scene file's folder linked as
+  // "s<index>" (an OBJ's MTL and an MGF's includes resolve beside it).
+  std::vector<std::string> StagedSolveArgv(const CachegrindStage& stage, const RegressionCase& c,
+                                           size_t index) const {
+    std::vector<std::string> argv = SolveArgv(c, "cachegrind");
+    if (stage.dir.empty()) return argv;
+    argv[0] = stage.Place("hrad", setup_.hrad, /*copy=*/true);
+    if (fs::path(c.scene_arg).is_absolute()) {  // a file (a built-in's name never is)
+      const fs::path file(c.scene_arg);
+      const std::string folder =
+          stage.Place("s" + std::to_string(index), file.parent_path(), /*copy=*/false);
+      if (folder != file.parent_path().string())
+        argv[2] = (fs::path(folder) / file.filename()).string();
+    }
+    for (size_t i = 0; i + 1 < argv.size(); ++i)
+      if (argv[i] == "--json") argv[i + 1] = (fs::path(stage.dir) / "out.json").string();
     return argv;
   }
 
