@@ -47,7 +47,12 @@ def load(directory):
     except (OSError, ValueError, KeyError, TypeError) as err:
         sys.exit(f"figures: {path}: not a sweep summary ({err})")
     simulated = [c for c in configs if c.get("simulated")]
-    measured = [dict(c, scene=scene_label(c, configs)) for c in configs if not c.get("simulated")]
+    # Runs from different kinds of machine (a cluster's sweep) are never pooled: each
+    # machine's entries get figures of their own, named and titled with the machine.
+    several = len(summary.get("machines") or []) > 1
+    measured = [dict(c, scene=scene_label(c, configs) +
+                     (f" on {c.get('machine')}" if several and c.get("machine") else ""))
+                for c in configs if not c.get("simulated")]
     for extra in sorted(glob.glob(os.path.join(directory, "simulated", "*.json"))):
         try:
             with open(extra) as f:

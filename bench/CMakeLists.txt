@@ -19,11 +19,13 @@ add_library(hrad_bench STATIC
   stress_command.cpp
   result_json.cpp
   time_account_report.cpp
+  slurm_jobs.cpp
   sweep_command.cpp
   sweep_config.cpp
   sweep_plan.cpp
   sweep_progress.cpp
   sweep_runner.cpp
+  sweep_slurm.cpp
   sweep_store.cpp
   sweep_summary.cpp
   topology.cpp

@@ -11,8 +11,8 @@
 
 #include <cerrno>
 #include <chrono>
-#include <ctime>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 
 namespace hrad {
@@ -128,14 +128,23 @@ ChildResult RunChild(const std::vector<std::string>& argv, double time_limit_sec
   r.cpu_seconds = Seconds(usage.ru_utime) + Seconds(usage.ru_stime);
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  // A signal meant for both (Ctrl-C to the terminal's group, scancel to a Slurm job's
+  // processes) may end the child before this loop sees `stop`: that is an interruption too.
+  if (stop && stop->load() && !r.ok() && !r.timed_out) r.interrupted = true;
   return r;
 }
 
 std::string QuotedCommand(const std::vector<std::string>& argv) {
   std::string out;
   for (const std::string& a : argv) {
-    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\$`") == std::string::npos;
-    out += (out.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
+    // Plain when a POSIX shell takes it as it is; else in single quotes, a quote in it
+    // written as '\''.
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                         "0123456789_@%+=:,./-") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += (out.empty() ? "" : " ") + (plain ? a : quoted + "'");
   }
   return out;
 }

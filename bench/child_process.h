@@ -34,7 +34,8 @@ ChildResult RunChild(const std::vector<std::string>& argv, double time_limit_sec
 // This executable's absolute path (/proc/self/exe resolved).
 std::string SelfExecutable();
 
-// argv as a shell would take it back: words with blanks, quotes or `$` in single quotes.
+// argv as a POSIX shell takes it back: a word with anything but letters, digits and
+// _@%+=:,./- in single quotes.
 std::string QuotedCommand(const std::vector<std::string>& argv);
 
 // Now, in UTC: "2026-12-22T01:30:00Z" (what runs and measurements record as their date).

@@ -349,6 +349,8 @@ int RunScenes() {
   app.add_subcommand("scenes", "List the built-in scenes and their parameters");
   SweepArgs sweep;
   CLI::App* cmd_sweep = AddSweepCommand(app, &sweep);
+  SweepTaskArgs sweep_task;
+  CLI::App* cmd_sweep_task = AddSweepTaskCommand(app, &sweep_task);
 
   RegressArgs regress;
   CLI::App* cmd_regress = AddRegressCommand(app, &regress);
@@ -404,6 +406,7 @@ int RunScenes() {
     if (cmd_solve->parsed()) return RunSolve(solve);
     if (cmd_accuracy->parsed()) return RunAccuracy(accuracy);
     if (cmd_sweep->parsed()) return RunSweepCommand(sweep);
+    if (cmd_sweep_task->parsed()) return RunSweepTaskCommand(sweep_task);
     if (cmd_regress->parsed()) return RunRegressCommand(regress);
     if (cmd_stress->parsed()) return RunStressCommand(stress);
     return RunScenes();

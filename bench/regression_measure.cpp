@@ -383,12 +383,7 @@ class Measurer {
 
 json RegressionMachine(const RegressionSetup& setup) {
   const json topo = TopologyJson();
-  const std::string cpu = topo.value("cpu", std::string("unknown cpu"));
-  const int pus = topo.value("pus", 0);
-  const auto kib = [](int64_t b) { return std::to_string(b / 1024) + " KiB"; };
-  const std::string cls = cpu + ", " + std::to_string(pus) + " PUs, L1d " +
-                          kib(topo.value("l1d_bytes", int64_t{0})) + ", L2 " +
-                          kib(topo.value("l2_bytes", int64_t{0}));
+  const std::string cls = MachineClass(topo);
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   json toolchain = {{"compiler", Compiler()},

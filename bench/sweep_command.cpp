@@ -9,7 +9,9 @@
 #include "bench/sweep_config.h"
 #include "bench/sweep_plan.h"
 #include "bench/sweep_runner.h"
+#include "bench/sweep_slurm.h"
 #include "bench/sweep_store.h"
+#include "bench/sweep_summary.h"
 
 namespace hrad {
 namespace {
@@ -53,7 +55,34 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepArgs* args) {
                 "Use a directory holding another config's sweep (runs that still match are kept)");
   cmd->add_flag("--dry-run", args->dry_run, "List the runs and their state; write nothing");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->add_flag("--slurm", args->slurm,
+                "Submit the runs still to do as Slurm job arrays (one per thread count); "
+                "prints the job ids");
+  cmd->add_option("--partition", args->slurm_options.partition, "Slurm partition (--slurm)");
+  cmd->add_option("--time", args->slurm_options.time,
+                  "Slurm time limit per task (--slurm; default: the runs' limit + 2 min)");
+  cmd->add_option("--account", args->slurm_options.account, "Slurm account (--slurm)");
+  cmd->add_flag("--exclusive", args->slurm_options.exclusive,
+                "A whole node per task, for clean timings (--slurm)");
+  cmd->add_option("--sbatch-arg", args->slurm_options.sbatch_args,
+                  "One more #SBATCH line, e.g. --sbatch-arg=--constraint=skylake (repeatable)");
+  cmd->add_flag("--status", args->status,
+                "What is done, failed (with Slurm's state and the log's tail), running, pending");
+  cmd->add_flag("--merge", args->merge, "Write summary.json from the runs there now");
   return cmd;
+}
+
+CLI::App* AddSweepTaskCommand(CLI::App& app, SweepTaskArgs* args) {
+  CLI::App* cmd = app.add_subcommand(
+      "sweep-task", "One Slurm array task of a sweep (the scripts of sweep --slurm run it)");
+  cmd->add_option("dir", args->dir, "The sweep directory")->required();
+  cmd->add_option("--submission", args->submission, "Which slurm/submit-N.json")->required();
+  cmd->add_option("--index", args->index, "The task (default: $SLURM_ARRAY_TASK_ID)");
+  return cmd;
+}
+
+int RunSweepTaskCommand(const SweepTaskArgs& args) {
+  return RunSlurmTask(args.dir, args.submission, args.index);
 }
 
 int RunSweepCommand(const SweepArgs& args) {
@@ -63,6 +92,31 @@ int RunSweepCommand(const SweepArgs& args) {
     const SweepPlan plan = ExpandPlan(config);
     const nlohmann::json plan_json = PlanJson(config, plan);
     if (args.dry_run) return DryRun(plan, plan_json, args);
+    if (args.slurm + args.status + args.merge > 1)
+      throw SweepConfigError("give one of --slurm, --status, --merge");
+    if (args.status || args.merge) {
+      const std::optional<nlohmann::json> old = ReadPlan(args.out);
+      if (!old) throw SweepStoreError("'" + args.out + "' holds no sweep (no plan.json)");
+      if (old->value("config_hash", "") != plan_json["config_hash"] && !args.force)
+        throw SweepStoreError("'" + args.out + "' holds a sweep of another config (hash " +
+                              old->value("config_hash", "") + ", now " +
+                              plan_json["config_hash"].get<std::string>() + ")");
+      if (args.status) return PrintSweepStatus(args.out, plan);
+      SweepStore store = SweepStore::OpenForTask(args.out);
+      const nlohmann::json summary = SummarizeSweep(plan, ReadRuns(args.out));
+      store.WriteSummary(summary);
+      std::printf("%s/summary.json: %d ok, %d failed, %d missing of %d runs\n", args.out.c_str(),
+                  summary["runs"]["ok"].get<int>(), summary["runs"]["failed"].get<int>(),
+                  summary["runs"]["missing"].get<int>(), summary["runs"]["planned"].get<int>());
+      return 0;
+    }
+    if (args.slurm) {
+      // Kept open (locked) while submitting; tmp/ and temp files are the tasks' own.
+      SweepStore store = SweepStore::Open(args.out, plan_json, args.force, /*tidy=*/false);
+      SubmitSweep(args.out, plan, SelfExecutable(), args.slurm_options, args.retry_failed,
+                  args.quiet);
+      return 0;
+    }
     SweepStore store = SweepStore::Open(args.out, plan_json, args.force);
     SweepRunOptions options;
     options.retry_failed = args.retry_failed;
@@ -89,6 +143,9 @@ int RunSweepCommand(const SweepArgs& args) {
   } catch (const SweepStoreError& e) {
     std::fprintf(stderr, "hrad: error: %s\n", e.what());
     return 2;
+  } catch (const SlurmError& e) {
+    std::fprintf(stderr, "hrad: error: %s\n", e.what());
+    return 1;
   }
 }
 

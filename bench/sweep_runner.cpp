@@ -2,6 +2,7 @@
 #include "bench/sweep_runner.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -15,6 +16,8 @@
 #include "bench/machine_load.h"
 #include "bench/sweep_progress.h"
 #include "bench/sweep_summary.h"
+#include "bench/topology.h"
+#include "solver/check.h"
 
 namespace hrad {
 namespace {
@@ -61,6 +64,88 @@ json SweepOutcome::ToJson() const {
           {"overhead_share", wall_seconds > 0 ? overhead / wall_seconds : 0.0}};
 }
 
+PlannedRunOutcome RunPlannedRun(const SweepPlan& plan, int index, SweepStore& store,
+                                const std::string& hrad, const CachegrindSetup* cachegrind,
+                                const std::atomic<bool>* stop, const std::function<void()>& tick,
+                                const json& extra) {
+  const PlannedRun& planned = plan.runs[index];
+  const SweepSetting& s = plan.settings[planned.setting];
+  PlannedRunOutcome out;
+  // A cachegrind run without cachegrind (the caller's check) would time the plain solve.
+  HRAD_CHECK(!planned.cachegrind || cachegrind != nullptr);
+  const std::string result_path = store.ScratchPath(planned.id, "json");
+  std::vector<std::string> solve = {hrad};
+  for (const std::string& a : s.SolveArgs()) solve.push_back(a);
+  solve.insert(solve.end(), {"--json", result_path, "-q"});
+  const std::string cg_out = store.ScratchPath(planned.id, "cachegrind.out");
+  const std::vector<std::string> argv =
+      planned.cachegrind ? CachegrindCommand(*cachegrind, cg_out, solve) : solve;
+  const double limit = planned.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds;
+
+  const std::string started = UtcTimestamp();
+  const MachineSample before = SampleMachine();
+  const ChildResult child = RunChild(argv, limit, stop, tick);
+  const MachineSample after = SampleMachine();
+  out.wall_seconds = child.wall_seconds;
+  if (child.interrupted) {
+    store.ClearScratch(planned.id);
+    out.interrupted = true;
+    return out;
+  }
+  const MachineLoad load = LoadBetween(before, after, child.cpu_seconds, child.wall_seconds);
+
+  std::string reason = child.ok() ? "" : child.Reason();
+  json run = json::object();
+  if (child.ok()) {
+    if (std::optional<json> result = ReadJsonFile(result_path))
+      run = std::move(*result);
+    else
+      reason = "exit status 0 but no readable result JSON";
+  }
+  if (reason.empty() && planned.cachegrind) {
+    std::string why;
+    if (std::optional<json> cg = ParseCachegrindOut(cg_out, &why)) {
+      (*cg)["caches"] = cachegrind->caches;
+      run["cachegrind"] = *cg;
+    } else {
+      reason = why;
+    }
+  }
+  const bool ok = reason.empty();
+  json sweep = {{"id", planned.id},
+                {"setting", s.id},
+                {"repetition", planned.repetition},
+                {"cachegrind", planned.cachegrind},
+                {"status", ok ? "ok" : "failed"},
+                {"command", QuotedCommand(argv)},
+                {"started_at", started},
+                {"process_wall_seconds", child.wall_seconds},
+                {"child_cpu_seconds", child.cpu_seconds},
+                {"time_limit_seconds", limit},
+                {"load", load.ToJson()}};
+  if (!ok) {
+    sweep["reason"] = reason;
+    sweep["exit_code"] = child.exit_code;
+    sweep["signal"] = child.signal;
+    sweep["timed_out"] = child.timed_out;
+    sweep["stderr_tail"] = child.stderr_tail;
+  }
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  sweep["host"] = host;
+  static const std::string machine = MachineClass(TopologyJson());
+  sweep["machine"] = machine;
+  for (const auto& [key, value] : extra.items()) sweep[key] = value;
+  run["sweep"] = sweep;
+  store.WriteRun(planned.id, run);
+  store.ClearScratch(planned.id);
+  out.ok = ok;
+  out.what = ok ? "ok" : "FAILED (" + reason + ")";
+  if (ok && load.under_load) out.what += ", under load";
+  out.reason = reason;
+  return out;
+}
+
 SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   SweepOutcome outcome;
@@ -83,7 +168,6 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
   for (int index : pending) {
     if (g_stop.load()) break;
     const PlannedRun& planned = plan.runs[index];
-    const SweepSetting& s = plan.settings[planned.setting];
     if (planned.cachegrind) {
       if (!cachegrind) cachegrind = FindCachegrind();
       if (!cachegrind->available) {
@@ -97,74 +181,20 @@ SweepOutcome RunSweep(const SweepPlan& plan, SweepStore& store, const SweepRunOp
         continue;
       }
     }
-    const std::string result_path = store.ScratchPath(planned.id, "json");
-    std::vector<std::string> solve = {options.hrad};
-    for (const std::string& a : s.SolveArgs()) solve.push_back(a);
-    solve.insert(solve.end(), {"--json", result_path, "-q"});
-    const std::string cg_out = store.ScratchPath(planned.id, "cachegrind.out");
-    const std::vector<std::string> argv =
-        planned.cachegrind ? CachegrindCommand(*cachegrind, cg_out, solve) : solve;
-    const double limit =
-        planned.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds;
-
     progress.Start(index);
-    const std::string started = UtcTimestamp();
-    const MachineSample before = SampleMachine();
-    const ChildResult child = RunChild(argv, limit, &g_stop, [&] { progress.Tick(); });
-    const MachineSample after = SampleMachine();
-    if (child.interrupted) {
-      store.ClearScratch(planned.id);
+    const PlannedRunOutcome r =
+        RunPlannedRun(plan, index, store, options.hrad, planned.cachegrind ? &*cachegrind : nullptr,
+                      &g_stop, [&] { progress.Tick(); });
+    if (r.interrupted) {
       outcome.interrupted = true;
       progress.Note("sweep: interrupted; " + planned.id + " not recorded (rerun to resume)");
       break;
     }
     ++outcome.ran;
-    outcome.child_wall_seconds += child.wall_seconds;
-    const MachineLoad load = LoadBetween(before, after, child.cpu_seconds, child.wall_seconds);
-
-    std::string reason = child.ok() ? "" : child.Reason();
-    json run = json::object();
-    if (child.ok()) {
-      if (std::optional<json> result = ReadJsonFile(result_path))
-        run = std::move(*result);
-      else
-        reason = "exit status 0 but no readable result JSON";
-    }
-    if (reason.empty() && planned.cachegrind) {
-      std::string why;
-      if (std::optional<json> cg = ParseCachegrindOut(cg_out, &why)) {
-        (*cg)["caches"] = cachegrind->caches;
-        run["cachegrind"] = *cg;
-      } else {
-        reason = why;
-      }
-    }
-    const bool ok = reason.empty();
-    json sweep = {{"id", planned.id},
-                  {"setting", s.id},
-                  {"repetition", planned.repetition},
-                  {"cachegrind", planned.cachegrind},
-                  {"status", ok ? "ok" : "failed"},
-                  {"command", QuotedCommand(argv)},
-                  {"started_at", started},
-                  {"process_wall_seconds", child.wall_seconds},
-                  {"child_cpu_seconds", child.cpu_seconds},
-                  {"time_limit_seconds", limit},
-                  {"load", load.ToJson()}};
-    if (!ok) {
-      sweep["reason"] = reason;
-      sweep["exit_code"] = child.exit_code;
-      sweep["signal"] = child.signal;
-      sweep["timed_out"] = child.timed_out;
-      sweep["stderr_tail"] = child.stderr_tail;
-    }
-    run["sweep"] = sweep;
-    store.WriteRun(planned.id, run);
-    store.ClearScratch(planned.id);
+    outcome.child_wall_seconds += r.wall_seconds;
+    const bool ok = r.ok;
     ok ? ++outcome.ok : ++outcome.failed;
-    std::string what = ok ? "ok" : "FAILED (" + reason + ")";
-    if (ok && load.under_load) what += ", under load";
-    progress.Finish(index, ok, child.wall_seconds, what);
+    progress.Finish(index, ok, r.wall_seconds, r.what);
   }
   progress.Done();
   if (g_stop.load()) outcome.interrupted = true;

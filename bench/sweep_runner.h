@@ -2,9 +2,12 @@
 // a hang or a nonzero exit is recorded as a failed run and the sweep goes on.
 #pragma once
 
+#include <atomic>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench/cachegrind.h"
 #include "bench/sweep_plan.h"
 #include "bench/sweep_store.h"
 
@@ -23,6 +26,22 @@ struct SweepOutcome {
   double child_wall_seconds = 0;  // summed over the children it ran
   nlohmann::json ToJson() const;  // with the sweep's own overhead share
 };
+
+// One planned run: its child `hrad solve` (under cachegrind when planned so: `cachegrind`
+// must then be given and available), its run JSON written whole into the store, with the
+// "sweep" section (status, command, times, load, the host's name) and `extra`'s keys added
+// to it. Interrupted through `stop`: nothing recorded.
+struct PlannedRunOutcome {
+  bool ok = false, interrupted = false;
+  double wall_seconds = 0;
+  std::string what;    // "ok", "ok, under load", "FAILED (reason)"
+  std::string reason;  // why it failed; "" when ok
+};
+PlannedRunOutcome RunPlannedRun(const SweepPlan& plan, int index, SweepStore& store,
+                                const std::string& hrad, const CachegrindSetup* cachegrind,
+                                const std::atomic<bool>* stop,
+                                const std::function<void()>& tick = {},
+                                const nlohmann::json& extra = nlohmann::json::object());
 
 // Runs every planned run the store does not hold yet (or holds as failed, with
 // retry_failed), then writes DIR/summary.json.

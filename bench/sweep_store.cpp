@@ -52,7 +52,15 @@ std::map<std::string, json> ReadRuns(const std::string& dir) {
   return runs;
 }
 
-SweepStore SweepStore::Open(const std::string& dir, const json& plan, bool force) {
+SweepStore SweepStore::OpenForTask(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "tmp", ec);
+  if (ec) throw SweepStoreError("cannot create '" + dir + "/tmp': " + ec.message());
+  SweepStore store(dir, -1);
+  return store;
+}
+
+SweepStore SweepStore::Open(const std::string& dir, const json& plan, bool force, bool tidy) {
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "runs", ec);
   if (ec) throw SweepStoreError("cannot create '" + dir + "/runs': " + ec.message());
@@ -73,12 +81,13 @@ SweepStore SweepStore::Open(const std::string& dir, const json& plan, bool force
                             "match and plan the rest");
   }
   WriteWhole(fs::path(dir) / "plan.json", plan);
-  fs::remove_all(fs::path(dir) / "tmp", ec);
+  if (tidy) fs::remove_all(fs::path(dir) / "tmp", ec);
   fs::create_directories(fs::path(dir) / "tmp", ec);
   if (ec) throw SweepStoreError("cannot create '" + dir + "/tmp': " + ec.message());
   for (const auto& e : fs::directory_iterator(fs::path(dir) / "runs", ec)) {
     if (!e.is_regular_file()) continue;
     if (!IsRunFile(e.path())) {  // a temp name left by a killed sweep
+      if (!tidy) continue;
       store.notes_.push_back("removed half-written " + e.path().string());
       fs::remove(e.path(), ec);
       continue;

@@ -23,9 +23,13 @@ enum class RunState { kMissing, kDone, kFailed };
 class SweepStore {
  public:
   // Creates DIR if needed and locks it against a second sweep. If DIR/plan.json exists
-  // with another config hash, refuses unless `force`. Writes plan.json, empties tmp/ and
-  // removes half-written run files.
-  static SweepStore Open(const std::string& dir, const nlohmann::json& plan, bool force);
+  // with another config hash, refuses unless `force`. Writes plan.json and, when `tidy`,
+  // empties tmp/ and removes half-written run files (not while Slurm tasks may be writing).
+  static SweepStore Open(const std::string& dir, const nlohmann::json& plan, bool force,
+                         bool tidy = true);
+  // For one Slurm array task: no lock (its siblings write beside it), no plan written,
+  // nothing removed; WriteRun, ScratchPath and ClearScratch as usual.
+  static SweepStore OpenForTask(const std::string& dir);
   SweepStore(SweepStore&& other) noexcept;
   ~SweepStore();
 

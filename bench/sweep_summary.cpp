@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 #include <vector>
 
 #include "bench/answer_deviation.h"
+#include "bench/topology.h"
 
 namespace hrad {
 namespace {
@@ -107,13 +109,24 @@ struct Group {
   double median_wall = kNaN, median_elements = kNaN;
 };
 
-std::vector<Group> GroupRuns(const SweepPlan& plan, const std::map<std::string, json>& runs) {
-  std::vector<Group> groups(plan.settings.size());
+// The machine a run ran on: its "sweep" section's (since the Slurm sweeps), else its
+// topology's class, else "unknown".
+std::string MachineOf(const json& r) {
+  if (r.contains("sweep") && r["sweep"].contains("machine")) return r["sweep"].value("machine", "");
+  if (r.contains("topology") && r["topology"].is_object()) return MachineClass(r["topology"]);
+  return "unknown";
+}
+
+// Per setting, the runs of each machine: runs from different kinds of node are never pooled.
+using Groups = std::vector<std::map<std::string, Group>>;
+
+Groups GroupRuns(const SweepPlan& plan, const std::map<std::string, json>& runs) {
+  Groups groups(plan.settings.size());
   for (const PlannedRun& p : plan.runs) {
     const auto it = runs.find(p.id);
     if (it == runs.end()) continue;
     const json& r = it->second;
-    Group& g = groups[p.setting];
+    Group& g = groups[p.setting][MachineOf(r)];
     const bool ok = r["sweep"].value("status", "") == "ok";
     if (!ok) {
       g.failures.push_back({{"id", p.id}, {"reason", r["sweep"].value("reason", "?")}});
@@ -127,11 +140,20 @@ std::vector<Group> GroupRuns(const SweepPlan& plan, const std::map<std::string, 
     g.metrics.push_back(Metrics(r));
     if (r["sweep"].value(json::json_pointer("/load/under_load"), false)) ++g.under_load;
   }
-  for (Group& g : groups) {
-    g.median_wall = MedianOf(g.metrics, [](const RunMetrics& m) { return m.wall; });
-    g.median_elements = MedianOf(g.metrics, [](const RunMetrics& m) { return m.elements; });
-  }
+  for (auto& by_machine : groups)
+    for (auto& [machine, g] : by_machine) {
+      g.median_wall = MedianOf(g.metrics, [](const RunMetrics& m) { return m.wall; });
+      g.median_elements = MedianOf(g.metrics, [](const RunMetrics& m) { return m.elements; });
+    }
   return groups;
+}
+
+// The group of `setting` on `machine`; an empty one when it has no runs there.
+const Group& GroupOf(const Groups& groups, int setting, const std::string& machine) {
+  static const Group kNone;
+  if (setting < 0) return kNone;
+  const auto it = groups[setting].find(machine);
+  return it == groups[setting].end() ? kNone : it->second;
 }
 
 json Deviation(const Group& g, const Group& ref) {
@@ -218,118 +240,133 @@ int OneThreadReference(const SweepPlan& plan, int setting) {
 }
 
 json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& runs) {
-  const std::vector<Group> groups = GroupRuns(plan, runs);
+  const Groups groups = GroupRuns(plan, runs);
   json configurations = json::array();
+  std::set<std::string> all_machines;
   int planned = 0, ok = 0, failed = 0, under_load = 0;
   for (size_t i = 0; i < plan.settings.size(); ++i) {
     const SweepSetting& s = plan.settings[i];
-    const Group& g = groups[i];
     planned += s.repetitions;
-    ok += int(g.ok.size());
-    failed += int(g.failures.size());
-    under_load += g.under_load;
-    json c = s.ToJson();
-    c.erase("scene_arg");
-    c.erase("cachegrind_time_limit_seconds");
-    c.erase("time_limit_seconds");
-    c["runs"] = {{"planned", s.repetitions},
-                 {"ok", g.ok.size()},
-                 {"failed", g.failures.size()},
-                 {"under_load", g.under_load},
-                 {"failures", g.failures}};
-    const auto& m = g.metrics;
-    const double wall = g.median_wall;
-    double min = kNaN, max = kNaN;
-    for (const RunMetrics& r : m) {
-      if (!std::isfinite(r.wall)) continue;
-      min = std::isfinite(min) ? std::min(min, r.wall) : r.wall;
-      max = std::isfinite(max) ? std::max(max, r.wall) : r.wall;
-    }
-    c["wall_seconds"] = {{"median", Value(wall)},
-                         {"min", Value(min)},
-                         {"max", Value(max)},
-                         {"spread", Value(wall > 0 ? (max - min) / wall : kNaN)}};
-    c["process_seconds_median"] =
-        Value(MedianOf(m, [](const RunMetrics& r) { return r.process_wall; }));
-
-    const int seq = SequentialReference(plan, int(i));
-    const int one = OneThreadReference(plan, int(i));
-    const double t_seq = seq >= 0 ? groups[seq].median_wall : kNaN;
-    const double t_one = one >= 0 ? groups[one].median_wall : kNaN;
-    const double p = s.threads;
-    c["sequential_reference"] = seq >= 0 ? json(plan.settings[seq].id) : json(nullptr);
-    c["one_thread_reference"] = one >= 0 ? json(plan.settings[one].id) : json(nullptr);
-    c["speedup_vs_sequential"] = Value(t_seq / wall);
-    c["speedup_vs_one_thread"] = Value(t_one / wall);
-    c["efficiency"] = Value(t_seq / wall / p);
-    c["efficiency_vs_one_thread"] = Value(t_one / wall / p);
-    const double seq_elements = seq >= 0 ? groups[seq].median_elements : kNaN;
-    const double element_diff = g.median_elements / seq_elements - 1;
-    c["elements_vs_sequential"] = Value(element_diff);
-    c["speedup_note"] = nullptr;
-    if (std::isfinite(element_diff) && std::abs(element_diff) > 0.01) {
-      char note[160];
-      std::snprintf(note, sizeof note,
-                    "elements differ from sequential by %+.1f %%: the speed-up compares "
-                    "different work",
-                    100 * element_diff);
-      c["speedup_note"] = note;
-    }
-
-    const double lock = MedianOf(m, [](const RunMetrics& r) { return r.lock; });
-    const double complete = p * wall;
-    c["cumulated_seconds"] = {{"complete", Value(complete)},
-                              {"lock", Value(lock)},
-                              {"corrected", Value(complete - lock)}};
-    c["idle_task_seconds"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.idle_task; }));
-    c["idle_barrier_seconds"] =
-        Value(MedianOf(m, [](const RunMetrics& r) { return r.idle_barrier; }));
-    c["busy_seconds"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.busy; }));
-    json locks = json::object();
-    if (!m.empty())
-      for (const auto& [cls, unused] : m.front().locks) {
-        auto field = [&, name = cls](int k) {
-          return Value(MedianOf(m, [&](const RunMetrics& r) {
-            const auto it = r.locks.find(name);
-            return it == r.locks.end() ? kNaN : it->second[k];
-          }));
-        };
-        locks[cls] = {{"wait_seconds", field(0)},
-                      {"hold_seconds", field(1)},
-                      {"acquisitions", field(2)},
-                      {"contended", field(3)}};
+    std::vector<std::string> machines;
+    for (const auto& [machine, unused] : groups[i]) machines.push_back(machine);
+    if (machines.empty()) machines.push_back("");  // no run yet
+    for (const std::string& machine : machines) {
+      if (!machine.empty()) all_machines.insert(machine);
+      const Group& g = GroupOf(groups, int(i), machine);
+      ok += int(g.ok.size());
+      failed += int(g.failures.size());
+      under_load += g.under_load;
+      json c = s.ToJson();
+      c["machine"] = machine.empty() ? json(nullptr) : json(machine);
+      c.erase("scene_arg");
+      c.erase("cachegrind_time_limit_seconds");
+      c.erase("time_limit_seconds");
+      c["runs"] = {{"planned", s.repetitions},
+                   {"ok", g.ok.size()},
+                   {"failed", g.failures.size()},
+                   {"under_load", g.under_load},
+                   {"failures", g.failures}};
+      const auto& m = g.metrics;
+      const double wall = g.median_wall;
+      double min = kNaN, max = kNaN;
+      for (const RunMetrics& r : m) {
+        if (!std::isfinite(r.wall)) continue;
+        min = std::isfinite(min) ? std::min(min, r.wall) : r.wall;
+        max = std::isfinite(max) ? std::max(max, r.wall) : r.wall;
       }
-    c["locks"] = locks;
-    json account = json::object();
-    if (!m.empty())
-      for (const auto& [bucket, unused] : m.front().account)
-        account[bucket] = Value(MedianOf(m, [&, name = bucket](const RunMetrics& r) {
-          const auto it = r.account.find(name);
-          return it == r.account.end() ? kNaN : it->second;
-        }));
-    c["accounting"] = account;
-    c["shots"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.shots; }));
-    c["elements"] = Value(g.median_elements);
-    c["leaves"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.leaves; }));
-    c["rays"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.rays; }));
-    c["convergence"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.convergence; }));
-    c["cache"] = Cache(g);
-    c["memory"] = {
-        {"element_bytes_in_use", Value(MedianOf(m, [](const RunMetrics& r) { return r.in_use; }))},
-        {"element_bytes_reserved",
-         Value(MedianOf(m, [](const RunMetrics& r) { return r.reserved; }))},
-        {"utilisation", Value(MedianOf(m, [](const RunMetrics& r) { return r.utilisation; }))},
-        {"peak_rss_bytes", Value(MedianOf(m, [](const RunMetrics& r) { return r.peak_rss; }))}};
-    c["answer_deviation"] = seq >= 0 ? Deviation(g, groups[seq]) : json(nullptr);
-    configurations.push_back(c);
+      c["wall_seconds"] = {{"median", Value(wall)},
+                           {"min", Value(min)},
+                           {"max", Value(max)},
+                           {"spread", Value(wall > 0 ? (max - min) / wall : kNaN)}};
+      c["process_seconds_median"] =
+          Value(MedianOf(m, [](const RunMetrics& r) { return r.process_wall; }));
+
+      const int seq = SequentialReference(plan, int(i));
+      const int one = OneThreadReference(plan, int(i));
+      const Group& seq_group = GroupOf(groups, seq, machine);  // on the same machine only
+      const double t_seq = seq_group.median_wall;
+      const double t_one = GroupOf(groups, one, machine).median_wall;
+      const double p = s.threads;
+      c["sequential_reference"] = seq >= 0 ? json(plan.settings[seq].id) : json(nullptr);
+      c["one_thread_reference"] = one >= 0 ? json(plan.settings[one].id) : json(nullptr);
+      c["speedup_vs_sequential"] = Value(t_seq / wall);
+      c["speedup_vs_one_thread"] = Value(t_one / wall);
+      c["efficiency"] = Value(t_seq / wall / p);
+      c["efficiency_vs_one_thread"] = Value(t_one / wall / p);
+      const double seq_elements = seq_group.median_elements;
+      const double element_diff = g.median_elements / seq_elements - 1;
+      c["elements_vs_sequential"] = Value(element_diff);
+      c["speedup_note"] = nullptr;
+      if (std::isfinite(element_diff) && std::abs(element_diff) > 0.01) {
+        char note[160];
+        std::snprintf(note, sizeof note,
+                      "elements differ from sequential by %+.1f %%: the speed-up compares "
+                      "different work",
+                      100 * element_diff);
+        c["speedup_note"] = note;
+      }
+
+      const double lock = MedianOf(m, [](const RunMetrics& r) { return r.lock; });
+      const double complete = p * wall;
+      c["cumulated_seconds"] = {{"complete", Value(complete)},
+                                {"lock", Value(lock)},
+                                {"corrected", Value(complete - lock)}};
+      c["idle_task_seconds"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.idle_task; }));
+      c["idle_barrier_seconds"] =
+          Value(MedianOf(m, [](const RunMetrics& r) { return r.idle_barrier; }));
+      c["busy_seconds"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.busy; }));
+      json locks = json::object();
+      if (!m.empty())
+        for (const auto& [cls, unused] : m.front().locks) {
+          auto field = [&, name = cls](int k) {
+            return Value(MedianOf(m, [&](const RunMetrics& r) {
+              const auto it = r.locks.find(name);
+              return it == r.locks.end() ? kNaN : it->second[k];
+            }));
+          };
+          locks[cls] = {{"wait_seconds", field(0)},
+                        {"hold_seconds", field(1)},
+                        {"acquisitions", field(2)},
+                        {"contended", field(3)}};
+        }
+      c["locks"] = locks;
+      json account = json::object();
+      if (!m.empty())
+        for (const auto& [bucket, unused] : m.front().account)
+          account[bucket] = Value(MedianOf(m, [&, name = bucket](const RunMetrics& r) {
+            const auto it = r.account.find(name);
+            return it == r.account.end() ? kNaN : it->second;
+          }));
+      c["accounting"] = account;
+      c["shots"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.shots; }));
+      c["elements"] = Value(g.median_elements);
+      c["leaves"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.leaves; }));
+      c["rays"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.rays; }));
+      c["convergence"] = Value(MedianOf(m, [](const RunMetrics& r) { return r.convergence; }));
+      c["cache"] = Cache(g);
+      c["memory"] = {
+          {"element_bytes_in_use",
+           Value(MedianOf(m, [](const RunMetrics& r) { return r.in_use; }))},
+          {"element_bytes_reserved",
+           Value(MedianOf(m, [](const RunMetrics& r) { return r.reserved; }))},
+          {"utilisation", Value(MedianOf(m, [](const RunMetrics& r) { return r.utilisation; }))},
+          {"peak_rss_bytes", Value(MedianOf(m, [](const RunMetrics& r) { return r.peak_rss; }))}};
+      c["answer_deviation"] = seq >= 0 ? Deviation(g, seq_group) : json(nullptr);
+      configurations.push_back(c);
+    }
   }
   json notes = json::array();
   if (under_load > 0)
     notes.push_back(std::to_string(under_load) + " of " + std::to_string(ok) +
                     " runs were taken under load (other processes above 10 % of a core): "
                     "compare medians, rerun on a quiet machine before publishing");
+  if (all_machines.size() > 1)
+    notes.push_back("runs from " + std::to_string(all_machines.size()) +
+                    " kinds of machine: one configuration entry per machine (\"machine\"), "
+                    "speed-ups against references on the same machine only");
   return {{"hrad_version", HRAD_VERSION},
           {"notes", notes},
+          {"machines", std::vector<std::string>(all_machines.begin(), all_machines.end())},
           {"runs",
            {{"planned", planned},
             {"ok", ok},
@@ -338,7 +375,11 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
             {"under_load", under_load}}},
           {"definitions",
            {{"wall_seconds", "the solve's own wall time (stats.wall_seconds), over ok runs"},
-            {"speedup_vs_sequential", "median wall of the sequential reference / median wall"},
+            {"machine",
+             "the machine class (CPU model, PUs, L1d and L2 sizes) of this entry's runs: a "
+             "configuration run on several kinds of machine has one entry per kind"},
+            {"speedup_vs_sequential",
+             "median wall of the sequential reference on the same machine / median wall"},
             {"efficiency", "speedup_vs_sequential / threads"},
             {"cumulated_seconds",
              "complete = threads * median wall; lock = median over runs of the summed lock "

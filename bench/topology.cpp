@@ -71,4 +71,13 @@ nlohmann::json TopologyJson() {
   return j;
 }
 
+std::string MachineClass(const nlohmann::json& topo) {
+  const std::string cpu = topo.value("cpu", std::string("unknown cpu"));
+  const int pus = topo.value("pus", 0);
+  const auto kib = [](int64_t b) { return std::to_string(b / 1024) + " KiB"; };
+  return cpu + ", " + std::to_string(pus) + " PUs, L1d " +
+         kib(topo.value("l1d_bytes", int64_t{0})) + ", L2 " +
+         kib(topo.value("l2_bytes", int64_t{0}));
+}
+
 }  // namespace hrad

@@ -9,6 +9,9 @@ namespace hrad {
 
 // {"cores", "pus", "numa_nodes", "packages", "l1d_bytes", "l2_bytes", "l3_bytes", "cpu"}
 nlohmann::json TopologyJson();
+// A machine's class from its TopologyJson: "CPU model, N PUs, L1d X KiB, L2 Y KiB". Runs of
+// one class compare; runs of different classes are never pooled.
+std::string MachineClass(const nlohmann::json& topology);
 
 // One cache's geometry; size 0 when hwloc does not know it.
 struct CacheGeometry {

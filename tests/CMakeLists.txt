@@ -98,6 +98,12 @@ hrad_add_test(regression_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(regression_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(regression_cli_test hrad)
 
+# `hrad sweep --slurm` against a one-node Slurm the test starts on the loopback and stops
+# (tests/slurm/local_cluster.sh): needs root, slurm-wlm and munge (scripts/setup).
+add_test(NAME slurm_sweep_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:hrad>)
+set_tests_properties(slurm_sweep_test PROPERTIES LABELS "unit;slurm" RUN_SERIAL TRUE TIMEOUT 600)
+
 # The regression check itself (README, "Regression tracking"): the fixed set against the
 # committed baseline. Labelled `regression` and run alone: scripts/test runs it after every
 # other test (`ctest -LE regression`, then `ctest -L regression`); its report is printed and

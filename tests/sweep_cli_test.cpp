@@ -209,6 +209,32 @@ TEST_F(SweepRun, RetryFailedRedoesOnlyTheFailed) {
   EXPECT_EQ(redone, 3);
 }
 
+// --status and --merge read a local sweep too (Slurm's own part: tests/slurm/): every run
+// done or failed with its reason; the merge writes the summary the sweep wrote.
+TEST_F(SweepRun, StatusAndMergeOfALocalSweep) {
+  ASSERT_EQ(first_.status, 0) << first_.output;
+  const json written = ReadJson(out_ / "summary.json");
+  const CommandRun status = Hrad("sweep " + config_ + " --out " + out_.string() + " --status");
+  ASSERT_EQ(status.status, 0) << status.output;
+  EXPECT_NE(status.output.find("7 runs: 4 done 3 failed (0 Slurm arrays)"), std::string::npos)
+      << status.output;
+  EXPECT_NE(status.output.find("exit status 2"), std::string::npos) << status.output;
+  EXPECT_NE(status.output.find("timeout after"), std::string::npos) << status.output;
+  fs::remove(out_ / "summary.json");
+  const CommandRun merge = Hrad("sweep " + config_ + " --out " + out_.string() + " --merge");
+  ASSERT_EQ(merge.status, 0) << merge.output;
+  json merged = ReadJson(out_ / "summary.json");
+  json before = written;
+  before.erase("this_invocation");
+  EXPECT_EQ(merged, before);
+  // Two modes at once, or a directory without a sweep: usage errors.
+  EXPECT_EQ(Hrad("sweep " + config_ + " --out " + out_.string() + " --status --merge").status, 2);
+  EXPECT_EQ(Hrad("sweep " + config_ + " --out " + (Dir() / "no-sweep-here").string() +
+                 " --status")
+                .status,
+            2);
+}
+
 TEST_F(SweepRun, ChangedConfigRefusedUnlessForced) {
   ASSERT_EQ(first_.status, 0) << first_.output;
   const std::string changed = Write("changed-config.json", R"({"scenes": ["cornell"],

@@ -191,5 +191,45 @@ TEST_F(SweepSummaryTest, CachegrindRatesAreLabelledSimulated) {
   EXPECT_DOUBLE_EQ(s["configurations"][0]["wall_seconds"]["median"].get<double>(), 1.0);
 }
 
+// A cluster's sweep: the same configurations on two kinds of node. Their runs are never
+// pooled: one entry per machine, speed-ups against the sequential runs of the same machine.
+TEST(SweepSummaryMachines, RunsFromDifferentMachinesAreNeverPooled) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_sweep_summary_machines";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "runs");
+  const SweepConfig config = ParseSweepConfig(
+      R"({"scenes": ["cornell"], "variants": ["sequential", "transfer"], "threads": [2],
+          "repetitions": 4})",
+      "c.json", ".", 2);
+  const SweepPlan plan = ExpandPlan(config);
+  ASSERT_EQ(plan.settings.size(), 2u);  // sequential, transfer x2
+  // Repetitions 0 and 1 ran on the fast kind (sequential 1 s, transfer 0.5 s), 2 and 3 on the
+  // slow one (4 s and 3 s): pooled, the medians would be 2.5 s and 1.75 s.
+  const double wall[2][4] = {{1.0, 1.0, 4.0, 4.0}, {0.5, 0.5, 3.0, 3.0}};
+  for (int s = 0; s < 2; ++s)
+    for (int r = 0; r < 4; ++r) {
+      const std::string id = plan.settings[s].id + ".r" + std::to_string(r);
+      json run = MakeRun(id, wall[s][r], s == 0 ? 1 : 2, 1000, 0);
+      run["sweep"]["machine"] = r < 2 ? "fast kind" : "slow kind";
+      Put(dir, id, run);
+    }
+  const json summary = SummarizeSweep(plan, ReadRuns(dir.string()));
+  EXPECT_EQ(summary["machines"], json::array({"fast kind", "slow kind"}));
+  EXPECT_EQ(summary["runs"]["ok"], 8);
+  ASSERT_EQ(summary["configurations"].size(), 4u);
+  std::map<std::string, json> by;  // "variant on machine"
+  for (const json& c : summary["configurations"])
+    by[c["variant"].get<std::string>() + " on " + c["machine"].get<std::string>()] = c;
+  EXPECT_DOUBLE_EQ(by["transfer on fast kind"]["wall_seconds"]["median"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(by["transfer on slow kind"]["wall_seconds"]["median"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(by["transfer on fast kind"]["speedup_vs_sequential"].get<double>(), 2.0);
+  EXPECT_NEAR(by["transfer on slow kind"]["speedup_vs_sequential"].get<double>(), 4.0 / 3.0,
+              1e-12);
+  EXPECT_EQ(by["sequential on slow kind"]["runs"]["ok"], 2);
+  ASSERT_FALSE(summary["notes"].empty());
+  EXPECT_NE(summary["notes"].back().get<std::string>().find("2 kinds of machine"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace hrad
