@@ -129,7 +129,11 @@ ChildResult RunChild(const std::vector<std::string>& argv, double time_limit_sec
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
   // A signal meant for both (Ctrl-C to the terminal's group, scancel to a Slurm job's
-  // processes) may end the child before this loop sees `stop`: that is an interruption too.
+  // processes, which signals them one by one) may end the child before this process has its
+  // own: after a child's death by SIGINT or SIGTERM, wait up to 0.2 s for it. Either way
+  // that is an interruption, not the run's failure.
+  if (stop && !r.timed_out && (r.signal == SIGTERM || r.signal == SIGINT))
+    for (int i = 0; i < 20 && !stop->load(); ++i) usleep(10000);
   if (stop && stop->load() && !r.ok() && !r.timed_out) r.interrupted = true;
   return r;
 }

@@ -1,6 +1,7 @@
 // Running the regression set: see regression_measure.h.
 #include "bench/regression_measure.h"
 
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -199,7 +200,13 @@ class Measurer {
   static CachegrindStage MakeCachegrindStage() {
     char name[] = "/tmp/hrad-cg-XXXXXX";
     CachegrindStage stage;
-    if (mkdtemp(name) != nullptr) stage.dir = name;
+    if (mkdtemp(name) == nullptr) return stage;
+    struct statvfs fs_info {};
+    if (statvfs(name, &fs_info) == 0 && (fs_info.f_flag & ST_NOEXEC) != 0) {
+      rmdir(name);  // /tmp mounted noexec: the copies could not run; the real paths are used
+      return stage;
+    }
+    stage.dir = name;
     return stage;
   }
 
@@ -230,8 +237,8 @@ class Measurer {
     const ChildResult r = RunChild(argv, cases_.time_limit_seconds);
     const MachineSample after = SampleMachine();
     if (!r.ok()) {
-      s.error =
-          QuotedCommand(argv) + ": " + r.Reason() + (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
+      s.error = QuotedCommand(argv) + ": " + r.Reason() +
+                (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
       return;
     }
     const std::optional<json> result = ReadJsonFile(Scratch(*s.c, "run.json"));
@@ -296,8 +303,8 @@ class Measurer {
     const std::vector<std::string> argv = CachegrindCommand(cg, out_file, program);
     const ChildResult r = RunChild(argv, 20 * cases_.time_limit_seconds);
     if (!r.ok()) {
-      s.error =
-          QuotedCommand(argv) + ": " + r.Reason() + (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
+      s.error = QuotedCommand(argv) + ": " + r.Reason() +
+                (r.stderr_tail.empty() ? "" : ": " + r.stderr_tail);
       return;
     }
     std::string why;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +20,7 @@
 #include "bench/output_file.h"
 #include "bench/sweep_runner.h"
 #include "bench/sweep_store.h"
+#include "bench/topology.h"
 
 namespace hrad {
 namespace {
@@ -68,7 +70,8 @@ std::string DefaultTimeLimit(const SweepPlan& plan, const std::vector<int>& runs
     longest =
         std::max(longest, r.cachegrind ? s.cachegrind_time_limit_seconds : s.time_limit_seconds);
   }
-  return std::to_string(static_cast<long>(std::ceil(longest / 60.0)) + 2);
+  const double minutes = std::min(std::ceil(longest / 60.0) + 2, 365.0 * 24 * 60);
+  return std::to_string(static_cast<long>(minutes));
 }
 
 std::atomic<bool> g_cancelled{false};
@@ -130,7 +133,7 @@ SlurmArray SubmitArray(const std::string& dir, const SweepPlan& plan, const std:
      << fs::absolute(dir).string() << "/runs/.\n"
      << "# Site changes (README \"Clusters\"): --partition, --account, --time and more #SBATCH\n"
      << "# lines come from `hrad sweep --slurm` options; module loads go before the exec.\n"
-     << "#SBATCH --job-name=hrad-sweep\n"
+     << "#SBATCH --job-name=hrad-sweep-" << submission << "\n"
      << "#SBATCH --array=0-" << runs.size() - 1 << "\n"
      << "#SBATCH --ntasks=1\n"
      << "#SBATCH --cpus-per-task=" << threads << "\n"
@@ -141,6 +144,7 @@ SlurmArray SubmitArray(const std::string& dir, const SweepPlan& plan, const std:
   if (!options.account.empty()) sh << "#SBATCH --account=" << options.account << "\n";
   if (options.exclusive) sh << "#SBATCH --exclusive\n";
   for (const std::string& extra : options.sbatch_args) sh << "#SBATCH " << extra << "\n";
+  for (const std::string& line : options.prologue) sh << line << "\n";
   sh << "exec " << QuotedCommand({hrad, "sweep-task", fs::absolute(dir).string()})
      << " --submission " << submission << " --index \"$SLURM_ARRAY_TASK_ID\"\n";
   WriteWhole(a.script, sh.str());
@@ -166,6 +170,33 @@ SlurmArray SubmitArray(const std::string& dir, const SweepPlan& plan, const std:
   return a;
 }
 
+std::string SlurmInputProblem(const std::string& dir, const SlurmOptions& options) {
+  const std::string abs = fs::absolute(dir).string();
+  for (char c : abs)
+    if (std::isspace(static_cast<unsigned char>(c)) ||
+        std::iscntrl(static_cast<unsigned char>(c)) || c == '%')
+      return "the sweep directory '" + abs +
+             "' has a blank, a control character or a '%': #SBATCH --output cannot name a "
+             "log under it (use another --out)";
+  auto one_line = [](const std::string& what, const std::string& v) -> std::string {
+    for (char c : v)
+      if (c == '\n' || c == '\r' || c == '\0') return what + " holds a line break";
+    return "";
+  };
+  for (const auto& [what, v] :
+       {std::pair<std::string, std::string>{"--partition", options.partition},
+        {"--account", options.account},
+        {"--time", options.time}}) {
+    if (std::string p = one_line(what, v); !p.empty()) return p;
+    if (v.find_first_of(" \t") != std::string::npos) return what + " '" + v + "' holds a blank";
+  }
+  for (const std::string& a : options.sbatch_args)
+    if (std::string p = one_line("--sbatch-arg", a); !p.empty()) return p;
+  for (const std::string& a : options.prologue)
+    if (std::string p = one_line("--task-prologue", a); !p.empty()) return p;
+  return "";
+}
+
 bool SlurmTaskState::Live() const {
   static const char* kLive[] = {"PENDING",   "RUNNING",      "CONFIGURING", "COMPLETING",
                                 "REQUEUED",  "RESIZING",     "SUSPENDED",   "STAGE_OUT",
@@ -175,8 +206,10 @@ bool SlurmTaskState::Live() const {
   return false;
 }
 
-std::map<std::string, SlurmTaskState> QuerySlurm(const std::vector<SlurmArray>& arrays) {
+std::map<std::string, SlurmTaskState> QuerySlurm(const std::vector<SlurmArray>& arrays,
+                                                 std::string* error) {
   std::map<std::string, SlurmTaskState> states;
+  error->clear();
   for (const SlurmArray& a : arrays) {
     if (a.job_id.empty()) continue;
     // squeue knows live tasks, and finished ones until MinJobAge; sacct (when the cluster
@@ -216,7 +249,10 @@ std::map<std::string, SlurmTaskState> QuerySlurm(const std::vector<SlurmArray>& 
     };
     const Captured q =
         Capture({"squeue", "-h", "-r", "--states=all", "-j", a.job_id, "-o", "%i|%T|%N"});
-    if (q.ok()) parse(q, "squeue");
+    if (q.ok())
+      parse(q, "squeue");
+    else if (q.output.find("Invalid job id") == std::string::npos && error->empty())
+      *error = "squeue failed (exit status " + std::to_string(q.status) + "): " + Trimmed(q.output);
     const Captured s =
         Capture({"sacct", "-n", "-P", "-X", "-j", a.job_id, "-o", "JobID,State,NodeList"});
     if (s.ok()) parse(s, "sacct");
@@ -301,31 +337,41 @@ int RunSlurmTask(const std::string& dir, int submission, int index) {
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
   record_attempt("running", "");
-  std::fprintf(stderr, "sweep-task: %s on %s (%s, %d CPU%s)\n", id.c_str(), host,
-               job_task.c_str(), cpus, cpus == 1 ? "" : "s");
+  std::fprintf(stderr, "sweep-task: %s on %s (%s, %d CPU%s)\n", id.c_str(), host, job_task.c_str(),
+               cpus, cpus == 1 ? "" : "s");
 
   const SweepSetting& s = plan.settings[plan.runs[planned].setting];
-  if (cpus > 0 && cpus < s.threads) {
-    const std::string why = "the allocation has " + std::to_string(cpus) + " CPUs, the run wants " +
-                            std::to_string(s.threads) + " threads";
-    record_attempt("failed", why);
-    std::fprintf(stderr, "sweep-task: %s\n", why.c_str());
-    return 1;
-  }
-  std::optional<CachegrindSetup> cachegrind;
-  if (plan.runs[planned].cachegrind) {
-    cachegrind = FindCachegrind();
-    if (!cachegrind->available) {
-      record_attempt("failed", "cachegrind run, but " + cachegrind->why);
-      std::fprintf(stderr, "sweep-task: %s\n", cachegrind->why.c_str());
-      return 1;
-    }
-  }
   SweepStore store = SweepStore::OpenForTask(dir);
   const json slurm = {{"job", job_task},
                       {"node", attempt["node"]},
                       {"partition", attempt["partition"]},
                       {"cpus_per_task", cpus}};
+  // What the node cannot run is a failed run, recorded (as a local sweep records a failure):
+  // a re-submission then runs it again only with --retry-failed, not forever.
+  auto refuse = [&](const std::string& why) {
+    store.WriteRun(id, {{"sweep",
+                         {{"id", id},
+                          {"setting", s.id},
+                          {"repetition", plan.runs[planned].repetition},
+                          {"cachegrind", plan.runs[planned].cachegrind},
+                          {"status", "failed"},
+                          {"reason", why},
+                          {"started_at", attempt["started_at"]},
+                          {"host", host},
+                          {"machine", MachineClass(TopologyJson())},
+                          {"slurm", slurm}}}});
+    record_attempt("failed", why);
+    std::fprintf(stderr, "sweep-task: %s: %s\n", id.c_str(), why.c_str());
+    return 0;
+  };
+  if (cpus > 0 && cpus < s.threads)
+    return refuse("the allocation has " + std::to_string(cpus) + " CPUs, the run wants " +
+                  std::to_string(s.threads) + " threads");
+  std::optional<CachegrindSetup> cachegrind;
+  if (plan.runs[planned].cachegrind) {
+    cachegrind = FindCachegrind();
+    if (!cachegrind->available) return refuse("a cachegrind run, but " + cachegrind->why);
+  }
   const PlannedRunOutcome r =
       RunPlannedRun(plan, planned, store, SelfExecutable(), cachegrind ? &*cachegrind : nullptr,
                     &g_cancelled, {}, {{"slurm", slurm}});

@@ -32,7 +32,19 @@ struct SlurmOptions {
   std::string account;                   // --account
   bool exclusive = false;                // --exclusive: a whole node per task
   std::vector<std::string> sbatch_args;  // more #SBATCH lines, as given
+  std::vector<std::string> prologue;     // shell lines before the task (module loads)
+  bool Given() const {
+    return !partition.empty() || !time.empty() || !account.empty() || exclusive ||
+           !sbatch_args.empty() || !prologue.empty();
+  }
 };
+
+// What a batch script cannot hold (a line break in an option, a blank or a `%` in the sweep
+// directory's path, which #SBATCH --output would split or expand): the reason, or "".
+std::string SlurmInputProblem(const std::string& dir, const SlurmOptions& options);
+
+// Arrays are split to stay within Slurm's default MaxArraySize (1001: indices 0..1000).
+inline constexpr int kMaxArrayTasks = 1000;
 
 // One submitted array.
 struct SlurmArray {
@@ -61,8 +73,11 @@ struct SlurmTaskState {
   std::string source;  // "squeue", "sacct" or "scontrol"
   bool Live() const;   // pending, running, or still being set up or torn down
 };
-// "<job>_<task>" -> its state, for every task Slurm still knows of in these arrays.
-std::map<std::string, SlurmTaskState> QuerySlurm(const std::vector<SlurmArray>& arrays);
+// "<job>_<task>" -> its state, for every task Slurm still knows of in these arrays. When
+// squeue cannot answer (no controller, not installed), `error` says why: what the map lacks
+// is then unknown, not ended.
+std::map<std::string, SlurmTaskState> QuerySlurm(const std::vector<SlurmArray>& arrays,
+                                                 std::string* error);
 
 // The last lines (at most `lines`) of a task's log, "" when it has none.
 std::string SlurmLogTail(const std::string& dir, const std::string& job_task, int lines = 8);

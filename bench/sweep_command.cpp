@@ -66,6 +66,8 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepArgs* args) {
                 "A whole node per task, for clean timings (--slurm)");
   cmd->add_option("--sbatch-arg", args->slurm_options.sbatch_args,
                   "One more #SBATCH line, e.g. --sbatch-arg=--constraint=skylake (repeatable)");
+  cmd->add_option("--task-prologue", args->slurm_options.prologue,
+                  "A shell line each task runs first, e.g. 'module load gcc/12' (repeatable)");
   cmd->add_flag("--status", args->status,
                 "What is done, failed (with Slurm's state and the log's tail), running, pending");
   cmd->add_flag("--merge", args->merge, "Write summary.json from the runs there now");
@@ -94,6 +96,13 @@ int RunSweepCommand(const SweepArgs& args) {
     if (args.dry_run) return DryRun(plan, plan_json, args);
     if (args.slurm + args.status + args.merge > 1)
       throw SweepConfigError("give one of --slurm, --status, --merge");
+    if (!args.slurm && args.slurm_options.Given())
+      throw SweepConfigError(
+          "--partition, --time, --account, --exclusive, --sbatch-arg and --task-prologue go "
+          "with --slurm");
+    if (args.slurm)
+      if (const std::string why = SlurmInputProblem(args.out, args.slurm_options); !why.empty())
+        throw SweepConfigError(why);
     if (args.status || args.merge) {
       const std::optional<nlohmann::json> old = ReadPlan(args.out);
       if (!old) throw SweepStoreError("'" + args.out + "' holds no sweep (no plan.json)");
@@ -117,6 +126,13 @@ int RunSweepCommand(const SweepArgs& args) {
                   args.quiet);
       return 0;
     }
+    // A local sweep would run the same pending runs and empty tmp/ under live Slurm tasks.
+    std::string slurm_error;
+    if (const int live = LiveSlurmTasks(args.out, &slurm_error); live != 0)
+      throw SweepStoreError("'" + args.out + "' has Slurm tasks " +
+                            (live > 0 ? std::to_string(live) + " still queued or running"
+                                      : "whose state Slurm cannot tell (" + slurm_error + ")") +
+                            ": wait for them (--status), or scancel them, before sweeping it here");
     SweepStore store = SweepStore::Open(args.out, plan_json, args.force);
     SweepRunOptions options;
     options.retry_failed = args.retry_failed;

@@ -16,7 +16,8 @@ namespace hrad {
 // One planned run's state, from its run JSON, its attempt record and Slurm.
 struct RunStatus {
   // "done", "failed" (the run JSON says so), "running", "pending", "failed-in-slurm"
-  // (cancelled, timed out, node lost: no run JSON), "not-submitted".
+  // (cancelled, timed out, node lost: no run JSON), "not-submitted", "unknown" (Slurm could
+  // not be asked, or an array's job id was never recorded).
   std::string state;
   std::string detail;       // the reason, Slurm's state, the node
   std::string job;          // "<job>_<task>" of the last array that held it, or ""
@@ -29,10 +30,16 @@ struct RunStatus {
 };
 
 // Every planned run's status, in plan order. `slurm`: the states QuerySlurm gave for the
-// directory's arrays (empty for a local sweep).
+// directory's arrays (empty for a local sweep); `slurm_error`: why it could not answer, if
+// so (runs it would have told about are then "unknown", never submittable).
 std::vector<RunStatus> SweepRunStatus(const std::string& dir, const SweepPlan& plan,
                                       const std::vector<SlurmArray>& arrays,
-                                      const std::map<std::string, SlurmTaskState>& slurm);
+                                      const std::map<std::string, SlurmTaskState>& slurm,
+                                      const std::string& slurm_error = "");
+
+// Slurm tasks of DIR's arrays still queued or running (0 without arrays); -1 when Slurm
+// cannot say. A local sweep refuses a directory with live tasks.
+int LiveSlurmTasks(const std::string& dir, std::string* error);
 
 // Prints the counts and one line per run not done; returns 0.
 int PrintSweepStatus(const std::string& dir, const SweepPlan& plan, FILE* out = stdout);

@@ -122,11 +122,18 @@ using Groups = std::vector<std::map<std::string, Group>>;
 
 Groups GroupRuns(const SweepPlan& plan, const std::map<std::string, json>& runs) {
   Groups groups(plan.settings.size());
+  // Runs that do not say where they ran (failed runs of sweeps before machines were
+  // recorded) go with the machine of all the others when there is only one.
+  std::set<std::string> known;
+  for (const auto& [id, r] : runs)
+    if (const std::string m = MachineOf(r); m != "unknown") known.insert(m);
   for (const PlannedRun& p : plan.runs) {
     const auto it = runs.find(p.id);
     if (it == runs.end()) continue;
     const json& r = it->second;
-    Group& g = groups[p.setting][MachineOf(r)];
+    std::string machine = MachineOf(r);
+    if (machine == "unknown" && known.size() == 1) machine = *known.begin();
+    Group& g = groups[p.setting][machine];
     const bool ok = r["sweep"].value("status", "") == "ok";
     if (!ok) {
       g.failures.push_back({{"id", p.id}, {"reason", r["sweep"].value("reason", "?")}});
@@ -376,8 +383,10 @@ json SummarizeSweep(const SweepPlan& plan, const std::map<std::string, json>& ru
           {"definitions",
            {{"wall_seconds", "the solve's own wall time (stats.wall_seconds), over ok runs"},
             {"machine",
-             "the machine class (CPU model, PUs, L1d and L2 sizes) of this entry's runs: a "
-             "configuration run on several kinds of machine has one entry per kind"},
+             "the machine class (CPU model, the node's PUs, L1d and L2 sizes) of this entry's "
+             "runs: a configuration run on several kinds of machine has one entry per kind, "
+             "each with the configuration's planned repetitions (runs.planned at the top "
+             "counts each configuration once)"},
             {"speedup_vs_sequential",
              "median wall of the sequential reference on the same machine / median wall"},
             {"efficiency", "speedup_vs_sequential / threads"},

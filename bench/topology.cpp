@@ -55,12 +55,23 @@ HostCaches HostCacheGeometry() {
 nlohmann::json TopologyJson() {
   hwloc_topology_t topo;
   nlohmann::json j;
-  if (hwloc_topology_init(&topo) != 0 || hwloc_topology_load(topo) != 0) {
+  // The whole node, the CPUs this process may not use included: under a batch scheduler's
+  // cgroup (Slurm's task/cgroup) hwloc would otherwise see only the allocation, and a
+  // 1-thread and an 8-thread run on one kind of node would look like two kinds.
+  if (hwloc_topology_init(&topo) != 0 ||
+      hwloc_topology_set_flags(topo, HWLOC_TOPOLOGY_FLAG_INCLUDE_DISALLOWED) != 0 ||
+      hwloc_topology_load(topo) != 0) {
     j["available"] = false;
     return j;
   }
-  j["cores"] = hwloc_get_nbobjs_by_type(topo, HWLOC_OBJ_CORE);
-  j["pus"] = hwloc_get_nbobjs_by_type(topo, HWLOC_OBJ_PU);
+  const hwloc_const_cpuset_t allowed = hwloc_topology_get_allowed_cpuset(topo);
+  int cores = 0;
+  for (hwloc_obj_t c = nullptr; (c = hwloc_get_next_obj_by_type(topo, HWLOC_OBJ_CORE, c));)
+    cores += hwloc_bitmap_intersects(c->cpuset, allowed);
+  j["cores"] = cores;                       // that this process may use
+  j["pus"] = hwloc_bitmap_weight(allowed);  // that this process may use
+  j["node_cores"] = hwloc_get_nbobjs_by_type(topo, HWLOC_OBJ_CORE);
+  j["node_pus"] = hwloc_get_nbobjs_by_type(topo, HWLOC_OBJ_PU);
   j["numa_nodes"] = hwloc_get_nbobjs_by_type(topo, HWLOC_OBJ_NUMANODE);
   j["packages"] = hwloc_get_nbobjs_by_type(topo, HWLOC_OBJ_PACKAGE);
   j["l1d_bytes"] = CacheBytes(topo, HWLOC_OBJ_L1CACHE);
@@ -73,7 +84,7 @@ nlohmann::json TopologyJson() {
 
 std::string MachineClass(const nlohmann::json& topo) {
   const std::string cpu = topo.value("cpu", std::string("unknown cpu"));
-  const int pus = topo.value("pus", 0);
+  const int pus = topo.value("node_pus", topo.value("pus", 0));  // the node's, not the allocation's
   const auto kib = [](int64_t b) { return std::to_string(b / 1024) + " KiB"; };
   return cpu + ", " + std::to_string(pus) + " PUs, L1d " +
          kib(topo.value("l1d_bytes", int64_t{0})) + ", L2 " +

@@ -30,9 +30,14 @@ class RegressCommand : public ::testing::Test {
     dir_ = fs::path(::testing::TempDir()) / ("hrad_regression_cli_test." + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    // parallel_energy 1e-2: on this small open Cornell solve (ε 1e-2) sixteen sequential
+    // shooting orders alone leave −28.04 % to −28.91 % of the emitted power unaccounted for
+    // (it escapes), so a 2-thread run's order "creates" up to 0.26 % against the paper
+    // order with no fault (it did 0.11 % under load in one full test run: the default 1e-3
+    // made this test flaky). The real set's office-room stays at 1e-3 (worst 2.3e-4).
     std::ofstream(dir_ / "cases.json") << R"({
       "repetitions": 2,
-      "rules": {"time_ratio": 100, "parallel_answer": 0.05},
+      "rules": {"time_ratio": 100, "parallel_answer": 0.05, "parallel_energy": 0.01},
       "cases": [
         {"name": "cornell-small", "scene": "cornell",
          "args": ["--order", "1", "--epsilon", "1e-2", "--convergence", "0.9"]},

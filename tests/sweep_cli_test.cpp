@@ -227,6 +227,17 @@ TEST_F(SweepRun, StatusAndMergeOfALocalSweep) {
   json before = written;
   before.erase("this_invocation");
   EXPECT_EQ(merged, before);
+  // Slurm options without --slurm, a line break in one, a sweep directory an #SBATCH line
+  // cannot name: usage errors, before anything is written or submitted.
+  EXPECT_EQ(Hrad("sweep " + config_ + " --out " + out_.string() + " --partition x").status, 2);
+  const CommandRun newline = Hrad("sweep " + config_ + " --out " + out_.string() +
+                                  " --slurm --account \"$(printf 'a\\nb')\"");
+  EXPECT_EQ(newline.status, 2) << newline.output;
+  const CommandRun blank =
+      Hrad("sweep " + config_ + " --out '" + (Dir() / "a b").string() + "' --slurm");
+  EXPECT_EQ(blank.status, 2) << blank.output;
+  EXPECT_NE(blank.output.find("#SBATCH --output"), std::string::npos) << blank.output;
+  EXPECT_FALSE(fs::exists(Dir() / "a b"));
   // Two modes at once, or a directory without a sweep: usage errors.
   EXPECT_EQ(Hrad("sweep " + config_ + " --out " + out_.string() + " --status --merge").status, 2);
   EXPECT_EQ(Hrad("sweep " + config_ + " --out " + (Dir() / "no-sweep-here").string() +

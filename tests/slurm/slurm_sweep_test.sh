@@ -3,13 +3,17 @@
 # sweep submitted as job arrays, waited for, merged, and its summary checked against a local
 # run of the same sweep on the work counters; then a task cancelled mid-run (scancel of one
 # array element) shows as failed with Slurm's state and its log, and a re-submission runs
-# only it. Usage: slurm_sweep_test.sh HRAD. Needs root, slurm-wlm and munge (scripts/setup).
+# only it. Usage: slurm_sweep_test.sh HRAD. Needs root (or sudo), slurm-wlm and munge
+# (scripts/setup).
 set -euo pipefail
 hrad=$(readlink -f "$1")
 here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-[ "$(id -u)" -eq 0 ] || fail "needs root: slurmd starts the jobs (CI runs as root)"
+if [ "$(id -u)" -ne 0 ]; then  # slurmd starts the jobs: root, or sudo without a password
+  if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then exec sudo -n -E bash "$0" "$@"; fi
+  fail "needs root (or sudo without a password): slurmd starts the jobs"
+fi
 for c in munged slurmctld slurmd sbatch squeue scancel; do
   command -v "$c" >/dev/null || fail "$c is not installed: scripts/setup installs slurm-wlm and munge"
 done
