@@ -19,6 +19,7 @@ add_library(hrad_bench STATIC
   stress_command.cpp
   result_json.cpp
   time_account_report.cpp
+  trace_file.cpp
   slurm_jobs.cpp
   sweep_command.cpp
   sweep_config.cpp

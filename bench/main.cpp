@@ -26,6 +26,7 @@
 #include "bench/regression_command.h"
 #include "bench/stress_command.h"
 #include "bench/sweep_command.h"
+#include "bench/trace_file.h"
 #include "variants/registry.h"
 #include "scenes/builtin.h"
 #include "scenes/load.h"
@@ -48,7 +49,7 @@ struct SolveArgs {
   VariantOptions variant_options;
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized", pin = "none";
   std::string scheduler = "paper";
-  std::string json_out, ply_out, png_out;
+  std::string json_out, ply_out, png_out, trace_out;
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
   int width = 640, height = 480, samples = 2;
   double max_memory_gib = 0;  // 0: kDefaultMemoryShare of the machine's (cgroup's) memory
@@ -180,11 +181,12 @@ int RunSolve(SolveArgs a) {
                    scene.warnings.size() - 5);
   }
   PendingOutputs outputs;  // reserved before the solve, so a bad path fails fast
-  int json_h = -1, ply_h = -1, png_h = -1;
+  int json_h = -1, ply_h = -1, png_h = -1, trace_h = -1;
   try {
     if (!a.json_out.empty()) json_h = outputs.Reserve(a.json_out);
     if (!a.ply_out.empty()) ply_h = outputs.Reserve(a.ply_out);
     if (!a.png_out.empty()) png_h = outputs.Reserve(a.png_out);
+    if (!a.trace_out.empty()) trace_h = outputs.Reserve(a.trace_out);
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
@@ -193,9 +195,38 @@ int RunSolve(SolveArgs a) {
   Progress progress(a.quiet);
   HarnessProbe probe(a.variant_options.threads, pin,
                      [&](const ShootingProgress& p) { progress.Report(p); });
+  // Every worker gets a buffer as it takes its slot; together at most a quarter of the
+  // machine's (or cgroup's) memory, or 1 GiB where that is unknown.
+  if (trace_h >= 0) trace::Start(machine > 0 ? machine / 4 : (1ULL << 30));
   const VariantStats vstats = variant->Solve(solver, a.variant_options, probe);
   const SolveStats& stats = vstats.solve;
   progress.Done();
+  nlohmann::json trace_summary = nullptr;
+  if (trace_h >= 0) {
+    const std::vector<std::unique_ptr<TraceBuffer>> buffers = trace::Stop();
+    const nlohmann::json run_info = {{"variant", a.variant},
+                                     {"threads", a.variant_options.threads},
+                                     {"scene", solver.scene().name},
+                                     {"patches", solver.scene().patches.size()},
+                                     {"cycles_per_second", CyclesPerSecond()},
+                                     {"begin_cycles", vstats.begin_cycles},
+                                     {"end_cycles", vstats.end_cycles},
+                                     {"hrad_version", HRAD_VERSION}};
+    const std::string bytes = EncodeTrace(buffers, run_info);
+    outputs.Write(trace_h, bytes);
+    size_t events = 0;
+    uint64_t dropped = 0;
+    for (const auto& b : buffers) events += b->size(), dropped += b->dropped();
+    trace_summary = {{"file", a.trace_out},
+                     {"events", events},
+                     {"bytes", bytes.size()},
+                     {"dropped_events", dropped}};
+    if (dropped > 0 && !a.quiet)
+      std::fprintf(stderr,
+                   "hrad: warning: the trace reached its memory limit (a quarter of the "
+                   "machine's): %llu events dropped, the trace is cut short\n",
+                   static_cast<unsigned long long>(dropped));
+  }
 
   RunInfo run;
   run.variant = a.variant;
@@ -217,6 +248,7 @@ int RunSolve(SolveArgs a) {
                                      : "element budget (--max-elements) reached: refinement "
                                        "stopped early");
     }
+    j["trace"] = trace_summary;
     j["complete"] = because.empty();
     j["incomplete_because"] = because;
     outputs.Write(json_h, j.dump(1) + "\n");
@@ -335,6 +367,9 @@ int RunScenes() {
                         "refinement stops there, reported");
   cmd_solve->add_option("--json", solve.json_out, "Write the result JSON here");
   cmd_solve->add_option("--ply", solve.ply_out, "Write the leaf mesh (PLY, vertex colours)");
+  cmd_solve->add_option("--trace", solve.trace_out,
+                        "Write the run's task trace: phases, locks, transfers, shots of every "
+                        "worker on the TSC (README \"Traces\")");
   cmd_solve->add_option("--png", solve.png_out, "Render the solution to a PNG");
   cmd_solve->add_option("--camera", solve.camera,
                         "PNG view px,py,pz,lx,ly,lz[,fov]: position, look-at, vertical fov");

@@ -16,6 +16,7 @@ add_library(hrad_solver STATIC
   solver.cpp
   sorted_list.cpp
   sync.cpp
+  trace.cpp
   transfer.cpp
   transfer_gather.cpp
   transfer_oracle.cpp

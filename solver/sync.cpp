@@ -37,7 +37,11 @@ const char* PhaseName(Phase p) {
 }
 
 WorkerCounters* CurrentWorkerCounters() { return tls_counters; }
-void SetCurrentWorkerCounters(WorkerCounters* counters) { tls_counters = counters; }
+void SetCurrentWorkerCounters(WorkerCounters* counters, int worker) {
+  tls_counters = counters;
+  if (counters != nullptr && counters->trace == nullptr && trace::Active())
+    counters->trace = trace::NewBuffer(worker);
+}
 
 double CyclesPerSecond() {
   static const double rate = [] {

@@ -11,6 +11,8 @@
 #include <mutex>
 #include <vector>
 
+#include "solver/trace.h"
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <x86intrin.h>
 #endif
@@ -79,6 +81,17 @@ struct alignas(64) WorkerCounters {
   uint64_t tasks = 0;                // units of work taken: transfers, or shots (emitter level)
   uint64_t steals = 0;               // of those, taken from another worker's deque
   uint64_t start_cycles = 0, stop_cycles = 0;
+  TraceBuffer* trace = nullptr;  // this worker's events when the run is traced, else null
+
+  // Idle for a task from t0 to t1 (a wait none of the waits below counts).
+  void AddIdle(uint64_t t0, uint64_t t1) {
+    idle_task_cycles += t1 - t0;
+    if (trace) trace->Add(MakeTraceEvent(TraceKind::kIdle, 0, t0, t0, t1));
+  }
+  void Trace(TraceKind kind, uint32_t a, uint32_t b, uint64_t start, uint64_t end,
+             uint8_t code = 0) {
+    if (trace) trace->Add(MakeTraceEvent(kind, code, start, start, end, a, b));
+  }
 
   // The phase clock. Waits (lock waits, idle) are added to their counters once they end,
   // always inside one phase: an interval's phase gets the interval minus the waits added
@@ -101,6 +114,11 @@ struct alignas(64) WorkerCounters {
     const uint64_t waits = WaitCycles();
     const uint64_t span = now - phase_since_, waited = waits - waits_at_since_;
     phase_cycles[static_cast<int>(phase_)] += span > waited ? span - waited : 0;
+    // Traced: every phase but scheduling (the rest of the worker's clock) and transfer (its
+    // transfer events cover it): two events fewer per transfer, half of a trace's size.
+    if (trace && span > 0 && phase_ != Phase::kScheduling && phase_ != Phase::kTransfer)
+      trace->Add(MakeTraceEvent(TraceKind::kPhase, static_cast<uint8_t>(phase_), phase_since_,
+                                phase_since_, now));
     phase_since_ = now;
     waits_at_since_ = waits;
     const Phase previous = phase_;
@@ -116,7 +134,8 @@ struct alignas(64) WorkerCounters {
 // The counters the calling thread records into; a thread without a slot (not a worker of
 // a measured run) records nothing. Set by the variants' worker start-up.
 WorkerCounters* CurrentWorkerCounters();
-void SetCurrentWorkerCounters(WorkerCounters* counters);
+// `worker`: the slot's index in the run, which numbers its trace buffer when traced.
+void SetCurrentWorkerCounters(WorkerCounters* counters, int worker = 0);
 
 // Charges the calling worker's cycles to `p` for the scope's lifetime (nested scopes take
 // over and give back). Outside a measured worker it does nothing.
@@ -136,6 +155,31 @@ class PhaseScope {
   Phase previous_ = Phase::kScheduling;
 };
 
+// Records one event of the calling worker from construction to destruction, when traced.
+class TraceScope {
+ public:
+  TraceScope(TraceKind kind, int a, int b, uint8_t code = 0) : w_(CurrentWorkerCounters()) {
+    if (w_ != nullptr && w_->trace != nullptr) {
+      start_ = ReadCycles();
+      kind_ = kind, a_ = static_cast<uint32_t>(a), b_ = static_cast<uint32_t>(b), code_ = code;
+    } else {
+      w_ = nullptr;
+    }
+  }
+  ~TraceScope() {
+    if (w_ != nullptr) w_->Trace(kind_, a_, b_, start_, ReadCycles(), code_);
+  }
+  TraceScope(const TraceScope&) = delete;
+  TraceScope& operator=(const TraceScope&) = delete;
+
+ private:
+  WorkerCounters* w_;
+  uint64_t start_ = 0;
+  TraceKind kind_ = TraceKind::kTransfer;
+  uint32_t a_ = 0, b_ = 0;
+  uint8_t code_ = 0;
+};
+
 // A std::mutex that counts, for its class, into the calling worker's slot.
 class InstrumentedMutex {
  public:
@@ -147,6 +191,7 @@ class InstrumentedMutex {
     WorkerCounters* w = CurrentWorkerCounters();
     if (mutex_.try_lock()) {
       if (w) ++w->locks[Index()].acquisitions;
+      acquired_at_ = requested_at_ = ReadCycles();
     } else {
       const uint64_t t0 = ReadCycles();
       mutex_.lock();
@@ -156,18 +201,26 @@ class InstrumentedMutex {
         ++c.contended;
         c.wait_cycles += ReadCycles() - t0;
       }
+      acquired_at_ = ReadCycles();
+      requested_at_ = t0;
     }
-    acquired_at_ = ReadCycles();
   }
   bool try_lock() {
     if (!mutex_.try_lock()) return false;
     if (WorkerCounters* w = CurrentWorkerCounters()) ++w->locks[Index()].acquisitions;
-    acquired_at_ = ReadCycles();
+    acquired_at_ = requested_at_ = ReadCycles();
     return true;
   }
   void unlock() {
-    const uint64_t held = ReadCycles() - acquired_at_;
-    if (WorkerCounters* w = CurrentWorkerCounters()) w->locks[Index()].hold_cycles += held;
+    const uint64_t now = ReadCycles(), held = now - acquired_at_;
+    if (WorkerCounters* w = CurrentWorkerCounters()) {
+      w->locks[Index()].hold_cycles += held;
+      if (w->trace) {  // the holder numbers the mutex the first time it is traced
+        if (trace_id_ == 0) trace_id_ = trace::NextObject();
+        w->trace->Add(MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(class_),
+                                     requested_at_, acquired_at_, now, trace_id_));
+      }
+    }
     mutex_.unlock();
   }
   LockClass lock_class() const { return class_; }
@@ -176,7 +229,8 @@ class InstrumentedMutex {
   int Index() const { return static_cast<int>(class_); }
   std::mutex mutex_;
   LockClass class_;
-  uint64_t acquired_at_ = 0;  // written only by the holder
+  uint64_t acquired_at_ = 0, requested_at_ = 0;  // written only by the holder
+  uint32_t trace_id_ = 0;                         // 0 until traced; written by the holder
 };
 
 // Waits on a condition variable for work, as idle time: the wait alone, less the wait to
@@ -186,8 +240,10 @@ void WaitForWork(ConditionVariable& cv, Lock& lock, WorkerCounters& w) {
   const uint64_t locks_before = w.LockWaitCycles();
   const uint64_t t0 = ReadCycles();
   cv.wait(lock);
-  const uint64_t span = ReadCycles() - t0, relock = w.LockWaitCycles() - locks_before;
+  const uint64_t t1 = ReadCycles();
+  const uint64_t span = t1 - t0, relock = w.LockWaitCycles() - locks_before;
   w.idle_task_cycles += span > relock ? span - relock : 0;
+  if (w.trace) w.trace->Add(MakeTraceEvent(TraceKind::kIdle, 0, t0, t0, t1));  // the relock inside it
 }
 
 // Cycles per second of the TSC, measured once against the steady clock (~20 ms).

@@ -335,6 +335,7 @@ bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e,
 void Solver::Transfer(int emitter, Element* emitter_root, int receiver, Element* receiver_root,
                       TransferContext& ctx) const {
   const PhaseScope phase(Phase::kTransfer);
+  const TraceScope trace(TraceKind::kTransfer, emitter, receiver, 0);
   HRAD_CHECK(ctx.allocator != nullptr);
   ctx.incident = {0, 0, 0};
   ++ctx.counters.transfers;
@@ -346,6 +347,7 @@ std::vector<Solver::ElementPair> Solver::ExpandTransfer(int emitter, Element* em
                                                         int receiver, Element* receiver_root,
                                                         TransferContext& ctx, int min_tasks) const {
   const PhaseScope phase(Phase::kTransfer);
+  const TraceScope trace(TraceKind::kTransfer, emitter, receiver, 1);
   HRAD_CHECK(ctx.allocator != nullptr);
   ++ctx.counters.transfers;
   std::vector<ElementPair> frontier = {{receiver_root, emitter_root}}, next, tasks;
@@ -364,6 +366,7 @@ std::vector<Solver::ElementPair> Solver::ExpandTransfer(int emitter, Element* em
 void Solver::RefinePair(int emitter, int receiver, const ElementPair& pair,
                         TransferContext& ctx) const {
   const PhaseScope phase(Phase::kTransfer);
+  const TraceScope trace(TraceKind::kTransfer, emitter, receiver, 2);
   TransferKernel kernel(*this, receiver, ctx);
   kernel.Refine(emitter, pair.receiver, pair.emitter);
 }

@@ -88,6 +88,9 @@ hrad_add_test(sweep_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(sweep_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(sweep_cli_test hrad)
 hrad_add_test(figures_test nlohmann_json::nlohmann_json)
+hrad_add_test(trace_test hrad_bench hrad_variants)
+target_compile_definitions(trace_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
+add_dependencies(trace_test hrad)
 
 # bench/: the regression check (its rules, and the command end to end with a slowdown).
 hrad_add_test(regression_compare_test hrad_bench hrad_variants)

@@ -117,7 +117,7 @@ class ElementLevel final : public Variant {
         const size_t blocks = (w.ctx.cull_rays.size() + kRayBlock - 1) / kRayBlock;
         const uint64_t t0 = ReadCycles();
         while (blocks_done.load(std::memory_order_acquire) < blocks) std::this_thread::yield();
-        w.counters->idle_task_cycles += ReadCycles() - t0;
+        w.counters->AddIdle(t0, ReadCycles());
         core.CollectShotReceivers(emitter, w.ctx, receivers);
       } else {
         core.ShotReceivers(emitter, core.root(emitter), shot, w.ctx, receivers);
@@ -205,13 +205,13 @@ class ElementLevel final : public Variant {
         if (w.id == 0) advance(w);
         uint64_t t0 = ReadCycles();
         phase.arrive_and_wait();  // the emitter and its culling rays are ready (or the run is over)
-        w.counters->idle_task_cycles += ReadCycles() - t0;
+        w.counters->AddIdle(t0, ReadCycles());
         if (done) return;
         trace(w);
         if (w.id == 0) plan(w);
         t0 = ReadCycles();
         phase.arrive_and_wait();  // the shot's receivers are ready
-        w.counters->idle_task_cycles += ReadCycles() - t0;
+        w.counters->AddIdle(t0, ReadCycles());
         Element* copy = w.copy->For(emitter, shot, core.root(emitter), w.ctx, w.copies);
         for (;;) {
           Piece p;
@@ -235,11 +235,11 @@ class ElementLevel final : public Variant {
           }
           t0 = ReadCycles();
           std::this_thread::yield();  // another worker may still pool a split transfer
-          w.counters->idle_task_cycles += ReadCycles() - t0;
+          w.counters->AddIdle(t0, ReadCycles());
         }
         t0 = ReadCycles();
         phase.arrive_and_wait();  // every transfer of this shot is done
-        w.counters->idle_task_cycles += ReadCycles() - t0;
+        w.counters->AddIdle(t0, ReadCycles());
       }
     });
     VariantStats stats = FinishRun(state, workers, counters, arenas, shots, start);

@@ -111,7 +111,7 @@ class EmitterLevel final : public Variant {
       if (!again.empty()) {  // waiting for another worker's emitter: idle
         const uint64_t t0 = ReadCycles();
         std::this_thread::yield();
-        w.counters->idle_task_cycles += ReadCycles() - t0;
+        w.counters->AddIdle(t0, ReadCycles());
       }
       deferred.swap(again);
     }

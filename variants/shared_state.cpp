@@ -62,10 +62,18 @@ void SharedState::BeginEmitter(int emitter) {
   std::lock_guard<InstrumentedMutex> lock(s.lock);
   core_.Flush(emitter, core_.root(emitter));  // its subtree is read by the copies
   s.shooting.store(true, std::memory_order_release);
+  if (WorkerCounters* w = CurrentWorkerCounters()) {
+    const uint64_t now = ReadCycles();
+    w->Trace(TraceKind::kShot, emitter, 0, now, now, 0);
+  }
 }
 
 void SharedState::FinishEmitter(int emitter, Worker& w) {
   Surface& s = surfaces_[emitter];
+  if (w.counters) {
+    const uint64_t now = ReadCycles();
+    w.counters->Trace(TraceKind::kShot, emitter, 0, now, now, 1);
+  }
   s.lock.lock();
   core_.ClearUnshot(emitter, core_.root(emitter));
   s.shooting.store(false, std::memory_order_release);
@@ -113,6 +121,10 @@ bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w) {
     return true;
   }
   Lure lure = MakeLure(core_, receiver, *w.ctx.allocator);
+  if (w.counters) {
+    const uint64_t now = ReadCycles();
+    w.counters->Trace(TraceKind::kLure, emitter, receiver, now, now);
+  }
   core_.Transfer(emitter, copy, receiver, lure.root, w.ctx);
   lure.incident = w.ctx.incident;
   ++w.lures.lures;

@@ -110,7 +110,7 @@ class TbbRun {
   // The worker of the calling thread's slot, its counters current until Leave.
   Worker& Enter() {
     Worker& w = run_.workers[tbb::this_task_arena::current_thread_index()];
-    SetCurrentWorkerCounters(w.counters);
+    SetCurrentWorkerCounters(w.counters, w.id);
     entered_at_ = ReadCycles();  // thread-local below
     w.counters->StartClock(entered_at_);
     return w;

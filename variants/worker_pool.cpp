@@ -25,7 +25,7 @@ void RunWorkers(std::vector<Worker>& workers, std::vector<WorkerCounters>& count
   threads.reserve(workers.size());
   for (Worker& w : workers) {
     threads.emplace_back([&w, &probe, &body] {
-      SetCurrentWorkerCounters(w.counters);
+      SetCurrentWorkerCounters(w.counters, w.id);
       probe.OnWorkerStart(w.id);
       w.counters->start_cycles = ReadCycles();
       w.counters->StartClock(w.counters->start_cycles);
@@ -43,6 +43,7 @@ void RunWorkers(std::vector<Worker>& workers, std::vector<WorkerCounters>& count
   for (const WorkerCounters& c : counters) last = std::max(last, c.stop_cycles);
   for (WorkerCounters& c : counters) {
     c.idle_barrier_cycles = last - c.stop_cycles;
+    c.Trace(TraceKind::kBarrier, 0, 0, c.stop_cycles, last);  // its thread has ended
     const uint64_t total = c.stop_cycles - c.start_cycles;
     c.busy_cycles = total > c.idle_task_cycles ? total - c.idle_task_cycles : 0;
   }

@@ -1,0 +1,160 @@
+// `hrad solve … --trace FILE` adds up to the run's own counters, for every variant: per
+// worker its recorded phases and transfers span their cycles (plus at most the waits and
+// copies inside them), one lock event per acquisition with exactly the hold cycles the
+// counters have, one transfer event per transfer, idle at least the idle cycles; a shot's
+// selection and finish pair up; a cut or foreign file is refused.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "bench/trace_file.h"
+#include "solver/sync.h"
+#include "tests/hrad_command.h"
+
+namespace hrad {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::CommandRun;
+using testing::Hrad;
+
+json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return json::parse(s.str());
+}
+
+struct Case {
+  const char* name;
+  const char* args;
+};
+
+class TraceAddsUp : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TraceAddsUp, ToTheRunsCounters) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / (std::string("hrad_trace_test.") + GetParam().name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string trace_path = (dir / "run.trace").string();
+  const CommandRun r = Hrad(std::string("solve office-room --order 1 --epsilon 1e-2 "
+                                        "--convergence 0.8 ") +
+                            GetParam().args + " --json " + (dir / "run.json").string() +
+                            " --trace " + trace_path + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json result = ReadJson(dir / "run.json");
+  std::string why;
+  const std::optional<Trace> t = ReadTrace(trace_path, &why);
+  ASSERT_TRUE(t) << why;
+  const int threads = result["threads"].size();
+  ASSERT_EQ(t->header["workers"], threads);
+  EXPECT_EQ(result["trace"]["events"], t->events.size());
+  EXPECT_EQ(t->header["events"], t->events.size());
+
+  // Per worker: the recorded phases (all but scheduling and transfer), transfer spans, the
+  // waits, locks.
+  std::vector<std::map<int, uint64_t>> phase_span(threads);
+  std::vector<uint64_t> transfer_span(threads, 0), lock_wait(threads, 0), idle(threads, 0),
+      first(threads, UINT64_MAX), last(threads, 0);
+  std::map<int, uint64_t> acquisitions, hold;
+  int64_t transfers = 0;
+  std::map<uint32_t, int> shots_open;
+  for (const TraceEvent& e : t->events) {
+    ASSERT_LT(e.worker, threads);
+    ASSERT_LE(e.start, e.end);
+    first[e.worker] = std::min(first[e.worker], e.start);
+    last[e.worker] = std::max(last[e.worker], e.end);
+    switch (e.kind) {
+      case TraceKind::kPhase:
+        EXPECT_NE(e.code, static_cast<uint8_t>(Phase::kScheduling));
+        EXPECT_NE(e.code, static_cast<uint8_t>(Phase::kTransfer));
+        phase_span[e.worker][e.code] += e.end - e.start;
+        break;
+      case TraceKind::kLock:
+        ASSERT_LE(e.start, e.mid);
+        ASSERT_LE(e.mid, e.end);
+        ++acquisitions[e.code];
+        hold[e.code] += e.end - e.mid;
+        lock_wait[e.worker] += e.mid - e.start;
+        EXPECT_GT(e.a, 0u) << "a traced mutex has a number";
+        break;
+      case TraceKind::kIdle:
+        idle[e.worker] += e.end - e.start;
+        break;
+      case TraceKind::kTransfer:
+        transfers += e.code != 2;
+        transfer_span[e.worker] += e.end - e.start;
+        break;
+      case TraceKind::kShot:
+        shots_open[e.a] += e.code == 0 ? 1 : -1;
+        break;
+      default:
+        break;
+    }
+  }
+  for (int w = 0; w < threads; ++w) {
+    const json& c = result["threads"][w];
+    const double clock = c["busy_cycles"].get<double>() + c["idle_task_cycles"].get<double>();
+    // Recording an event costs cycles the counters charge to the phase it happens in (a
+    // transfer's own event is written after its end is read): up to 500 cycles an event.
+    const double slack =
+        1e-3 * clock + 1e5 + 500.0 * t->header["events_per_worker"][w].get<double>();
+    auto phase = [&](Phase p) { return c["phase_cycles"][PhaseName(p)].get<double>(); };
+    // Every event lies within the worker's clock.
+    EXPECT_LE(static_cast<double>(last[w] - first[w]),
+              clock + c["idle_barrier_cycles"].get<double>() + 1)
+        << "worker " << w;
+    // A recorded phase's spans are its cycles plus the waits inside them, at most.
+    const double waits = static_cast<double>(lock_wait[w]) + c["idle_task_cycles"].get<double>();
+    for (Phase p : {Phase::kReceivers, Phase::kCopy, Phase::kLureMerge, Phase::kPushPull}) {
+      const double spans = static_cast<double>(phase_span[w][static_cast<int>(p)]);
+      EXPECT_GE(spans + slack, phase(p)) << "worker " << w << ", " << PhaseName(p);
+      EXPECT_LE(spans, phase(p) + waits + slack) << "worker " << w << ", " << PhaseName(p);
+    }
+    // Transfers: their cycles, and at most the copies and waits made inside them besides.
+    const double spans = static_cast<double>(transfer_span[w]);
+    EXPECT_GE(spans + slack, phase(Phase::kTransfer)) << "worker " << w;
+    EXPECT_LE(spans, phase(Phase::kTransfer) + phase(Phase::kCopy) + waits + slack)
+        << "worker " << w;
+    EXPECT_GE(static_cast<double>(idle[w]), c["idle_task_cycles"].get<double>()) << "worker " << w;
+  }
+  for (const json& l : result["locks"]) {
+    int code = -1;
+    for (int k = 0; k < kLockClasses; ++k)
+      if (l["class"] == LockClassName(static_cast<LockClass>(k))) code = k;
+    ASSERT_GE(code, 0) << l.dump();
+    EXPECT_EQ(acquisitions[code], l["acquisitions"].get<uint64_t>()) << l.dump();
+    EXPECT_EQ(hold[code], l["hold_cycles"].get<uint64_t>()) << l.dump();
+  }
+  EXPECT_EQ(transfers, result["stats"]["transfers"].get<int64_t>());
+  for (const auto& [emitter, open] : shots_open)
+    EXPECT_EQ(open, 0) << "emitter " << emitter << ": selections and finishes do not pair up";
+
+  // A cut file, and a file of something else, are refused with a reason.
+  const std::string cut = (dir / "cut.trace").string();
+  fs::copy_file(trace_path, cut);
+  fs::resize_file(cut, fs::file_size(cut) - 7);
+  EXPECT_FALSE(ReadTrace(cut, &why));
+  EXPECT_NE(why.find("cut short"), std::string::npos) << why;
+  EXPECT_FALSE(ReadTrace((dir / "run.json").string(), &why));
+  EXPECT_NE(why.find("not an hrad trace"), std::string::npos) << why;
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, TraceAddsUp,
+                         ::testing::Values(Case{"sequential", "--variant sequential"},
+                                           Case{"transfer", "--variant transfer --threads 2"},
+                                           Case{"emitter", "--variant emitter --threads 2"},
+                                           Case{"element", "--variant element --threads 2"},
+                                           Case{"stealing",
+                                                "--variant transfer --threads 2 "
+                                                "--scheduler stealing"}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+
+}  // namespace
+}  // namespace hrad
