@@ -213,15 +213,23 @@ class InstrumentedMutex {
   }
   void unlock() {
     const uint64_t now = ReadCycles(), held = now - acquired_at_;
-    if (WorkerCounters* w = CurrentWorkerCounters()) {
-      w->locks[Index()].hold_cycles += held;
-      if (w->trace) {  // the holder numbers the mutex the first time it is traced
-        if (trace_id_ == 0) trace_id_ = trace::NextObject();
-        w->trace->Add(MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(class_),
-                                     requested_at_, acquired_at_, now, trace_id_));
-      }
+    WorkerCounters* w = CurrentWorkerCounters();
+    if (w == nullptr) {
+      mutex_.unlock();
+      return;
     }
+    w->locks[Index()].hold_cycles += held;
+    if (w->trace == nullptr) {
+      mutex_.unlock();
+      return;
+    }
+    // Traced: the holder numbers the mutex the first time; the event is written after the
+    // release, so that recording it does not lengthen the critical section.
+    if (trace_id_ == 0) trace_id_ = trace::NextObject();
+    const TraceEvent e = MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(class_),
+                                        requested_at_, acquired_at_, now, trace_id_);
     mutex_.unlock();
+    w->trace->Add(e);
   }
   LockClass lock_class() const { return class_; }
 
