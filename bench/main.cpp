@@ -50,6 +50,7 @@ struct SolveArgs {
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized", pin = "none";
   std::string scheduler = "paper";
   std::string json_out, ply_out, png_out, trace_out;
+  double trace_max_mib = 0;  // 0: a quarter of the machine's memory
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
   int width = 640, height = 480, samples = 2;
   double max_memory_gib = 0;  // 0: kDefaultMemoryShare of the machine's (cgroup's) memory
@@ -197,7 +198,11 @@ int RunSolve(SolveArgs a) {
                      [&](const ShootingProgress& p) { progress.Report(p); });
   // Every worker gets a buffer as it takes its slot; together at most a quarter of the
   // machine's (or cgroup's) memory, or 1 GiB where that is unknown.
-  if (trace_h >= 0) trace::Start(machine > 0 ? machine / 4 : (1ULL << 30));
+  if (!(a.trace_max_mib >= 0)) throw UsageError("--trace-max-mib must be >= 0 (0: automatic)");
+  const uint64_t trace_limit =
+      a.trace_max_mib > 0 ? static_cast<uint64_t>(a.trace_max_mib * (1 << 20))
+                          : (machine > 0 ? machine / 4 : (1ULL << 30));
+  if (trace_h >= 0) trace::Start(trace_limit);
   const VariantStats vstats = variant->Solve(solver, a.variant_options, probe);
   const SolveStats& stats = vstats.solve;
   progress.Done();
@@ -223,8 +228,9 @@ int RunSolve(SolveArgs a) {
                      {"dropped_events", dropped}};
     if (dropped > 0 && !a.quiet)
       std::fprintf(stderr,
-                   "hrad: warning: the trace reached its memory limit (a quarter of the "
-                   "machine's): %llu events dropped, the trace is cut short\n",
+                   "hrad: warning: the trace reached its memory limit (%.0f MiB, "
+                   "--trace-max-mib): %llu events dropped, the trace is cut short\n",
+                   static_cast<double>(trace_limit) / (1 << 20),
                    static_cast<unsigned long long>(dropped));
   }
 
@@ -370,6 +376,9 @@ int RunScenes() {
   cmd_solve->add_option("--trace", solve.trace_out,
                         "Write the run's task trace: phases, locks, transfers, shots of every "
                         "worker on the TSC (README \"Traces\")");
+  cmd_solve->add_option("--trace-max-mib", solve.trace_max_mib,
+                        "MiB the trace's buffers may take (0: a quarter of the machine's "
+                        "memory); events past it are counted as dropped");
   cmd_solve->add_option("--png", solve.png_out, "Render the solution to a PNG");
   cmd_solve->add_option("--camera", solve.camera,
                         "PNG view px,py,pz,lx,ly,lz[,fov]: position, look-at, vertical fov");

@@ -146,6 +146,32 @@ TEST_P(TraceAddsUp, ToTheRunsCounters) {
   EXPECT_NE(why.find("not an hrad trace"), std::string::npos) << why;
 }
 
+// Past its memory limit a trace keeps what fits, counts the rest as dropped, says so, and is
+// still a whole, readable file.
+TEST(Trace, ALimitCutsItShortAndSaysSo) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_trace_test.limit";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string trace_path = (dir / "run.trace").string();
+  const CommandRun r = Hrad("solve office-room --order 1 --epsilon 1e-2 --convergence 0.8 "
+                            "--variant transfer --threads 2 --trace-max-mib 8 --json " +
+                            (dir / "run.json").string() + " --trace " + trace_path);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("the trace reached its memory limit (8 MiB"), std::string::npos)
+      << r.output;
+  const json result = ReadJson(dir / "run.json");
+  EXPECT_GT(result["trace"]["dropped_events"].get<uint64_t>(), 0u);
+  std::string why;
+  const std::optional<Trace> t = ReadTrace(trace_path, &why);
+  ASSERT_TRUE(t) << why;
+  EXPECT_EQ(t->header["complete"], false);
+  EXPECT_EQ(t->header["dropped_events"], result["trace"]["dropped_events"]);
+  // One 8 MiB chunk at most, over both workers.
+  EXPECT_LE(t->events.size() * sizeof(TraceEvent), size_t{8} << 20);
+  EXPECT_GT(t->events.size(), 0u);
+  EXPECT_EQ(Hrad("solve cornell --trace " + trace_path + " --trace-max-mib -1").status, 2);
+}
+
 INSTANTIATE_TEST_SUITE_P(Variants, TraceAddsUp,
                          ::testing::Values(Case{"sequential", "--variant sequential"},
                                            Case{"transfer", "--variant transfer --threads 2"},
