@@ -151,10 +151,7 @@ Reference SolvedReference(const AccuracyArgs& a, const Scene& scene, double epsi
                        {"description", r.description},
                        {"surfaces", SurfacesJson(r.surfaces)},
                        {"points", {{"radiosity", r.points.radiosity}, {"weight", r.points.weight}}}};
-  PendingOutputs out;
-  const int h = out.Reserve(path);
-  out.Write(h, cached.dump() + "\n");
-  out.Commit();
+  WriteFileWhole(path, cached.dump() + "\n");
   return r;
 }
 

@@ -46,4 +46,11 @@ void PendingOutputs::Commit() {
     if (!e.written) std::remove(e.temp.c_str());
 }
 
+void WriteFileWhole(const std::string& path, const std::string& bytes) {
+  PendingOutputs out;
+  const int h = out.Reserve(path);
+  out.Write(h, bytes);
+  out.Commit();
+}
+
 }  // namespace hrad

@@ -30,4 +30,8 @@ class PendingOutputs {
   bool committed_ = false;
 };
 
+// One file written whole: a temporary name beside `path`, renamed into place (a reader never
+// sees half of it). Throws std::runtime_error naming the path.
+void WriteFileWhole(const std::string& path, const std::string& bytes);
+
 }  // namespace hrad

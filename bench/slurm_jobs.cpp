@@ -30,13 +30,6 @@ using nlohmann::json;
 
 fs::path SlurmDir(const std::string& dir) { return fs::path(dir) / "slurm"; }
 
-void WriteWhole(const fs::path& path, const std::string& text) {
-  PendingOutputs out;  // temp name beside `path`, renamed into place
-  const int h = out.Reserve(path.string());
-  out.Write(h, text);
-  out.Commit();
-}
-
 // A command's exit status and what it printed (stdout and stderr together).
 struct Captured {
   int status = -1;
@@ -147,10 +140,10 @@ SlurmArray SubmitArray(const std::string& dir, const SweepPlan& plan, const std:
   for (const std::string& line : options.prologue) sh << line << "\n";
   sh << "exec " << QuotedCommand({hrad, "sweep-task", fs::absolute(dir).string()})
      << " --submission " << submission << " --index \"$SLURM_ARRAY_TASK_ID\"\n";
-  WriteWhole(a.script, sh.str());
+  WriteFileWhole(a.script, sh.str());
   fs::permissions(a.script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add,
                   ec);
-  WriteWhole(slurm / (base + ".json"), a.ToJson().dump(1) + "\n");
+  WriteFileWhole((slurm / (base + ".json")).string(), a.ToJson().dump(1) + "\n");
 
   const Captured c = Capture({"sbatch", "--parsable", a.script});
   if (!c.ok()) {
@@ -166,7 +159,7 @@ SlurmArray SubmitArray(const std::string& dir, const SweepPlan& plan, const std:
   if (a.job_id.empty() || a.job_id.find_first_not_of("0123456789") != std::string::npos)
     throw SlurmError("sbatch printed no job id: '" + Trimmed(c.output) + "'");
   a.submitted_at = UtcTimestamp();
-  WriteWhole(slurm / (base + ".json"), a.ToJson().dump(1) + "\n");
+  WriteFileWhole((slurm / (base + ".json")).string(), a.ToJson().dump(1) + "\n");
   return a;
 }
 
@@ -329,7 +322,7 @@ int RunSlurmTask(const std::string& dir, int submission, int index) {
     attempt["state"] = state;
     if (state != "running") attempt["ended_at"] = UtcTimestamp();
     if (!reason.empty()) attempt["reason"] = reason;
-    WriteWhole(attempt_path, attempt.dump(1) + "\n");
+    WriteFileWhole(attempt_path.string(), attempt.dump(1) + "\n");
   };
   struct sigaction sa {};
   sa.sa_handler = OnTerm;

@@ -22,10 +22,7 @@ using nlohmann::json;
 std::optional<json> ReadJson(const fs::path& path) { return ReadJsonFile(path.string()); }
 
 void WriteWhole(const fs::path& path, const json& j) {
-  PendingOutputs out;  // temp name beside `path`, renamed into place
-  const int h = out.Reserve(path.string());
-  out.Write(h, j.dump(1) + "\n");
-  out.Commit();
+  WriteFileWhole(path.string(), j.dump(1) + "\n");
 }
 
 bool IsRunFile(const fs::path& p) { return p.extension() == ".json"; }
