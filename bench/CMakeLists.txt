@@ -18,6 +18,10 @@ add_library(hrad_bench STATIC
   regression_measure.cpp
   stress_command.cpp
   result_json.cpp
+  sim_engine.cpp
+  sim_workload.cpp
+  simulate.cpp
+  simulate_command.cpp
   time_account_report.cpp
   trace_file.cpp
   slurm_jobs.cpp

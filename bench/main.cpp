@@ -24,6 +24,7 @@
 #include "bench/time_account_report.h"
 #include "variants/arena.h"
 #include "bench/regression_command.h"
+#include "bench/simulate_command.h"
 #include "bench/stress_command.h"
 #include "bench/sweep_command.h"
 #include "bench/trace_file.h"
@@ -209,7 +210,7 @@ int RunSolve(SolveArgs a) {
   nlohmann::json trace_summary = nullptr;
   if (trace_h >= 0) {
     const std::vector<std::unique_ptr<TraceBuffer>> buffers = trace::Stop();
-    const nlohmann::json run_info = {{"variant", a.variant},
+    nlohmann::json run_info = {{"variant", a.variant},
                                      {"threads", a.variant_options.threads},
                                      {"scene", solver.scene().name},
                                      {"patches", solver.scene().patches.size()},
@@ -217,6 +218,16 @@ int RunSolve(SolveArgs a) {
                                      {"begin_cycles", vstats.begin_cycles},
                                      {"end_cycles", vstats.end_cycles},
                                      {"hrad_version", HRAD_VERSION}};
+    // What `hrad simulate` needs to model the run: its mechanisms, and where its wall time
+    // went (serial set-up and wrap-up, measured waits by lock class) to validate against.
+    const VariantOptions& vo = a.variant_options;
+    run_info["options"] = {{"queue", QueueName(vo.queue)},
+                           {"lures", vo.lures},
+                           {"lazy_copy", vo.lazy_copy},
+                           {"arena", ArenaName(vo.arena)},
+                           {"scheduler", vo.scheduler}};
+    run_info["wall_seconds"] = stats.wall_seconds;
+    run_info["accounting"] = TimeAccountJson(AccountTime(vstats, CyclesPerSecond()));
     const std::string bytes = EncodeTrace(buffers, run_info);
     outputs.Write(trace_h, bytes);
     size_t events = 0;
@@ -402,6 +413,8 @@ int RunScenes() {
   StressArgs stress;
   CLI::App* cmd_stress = AddStressCommand(app, &stress);
 
+  SimulateArgs simulate;
+  CLI::App* cmd_simulate = AddSimulateCommand(app, &simulate);
   AccuracyArgs accuracy;
   CLI::App* cmd_accuracy = app.add_subcommand(
       "accuracy", "Error against the exact answer or a converged reference, versus time, over "
@@ -453,6 +466,7 @@ int RunScenes() {
     if (cmd_sweep_task->parsed()) return RunSweepTaskCommand(sweep_task);
     if (cmd_regress->parsed()) return RunRegressCommand(regress);
     if (cmd_stress->parsed()) return RunStressCommand(stress);
+    if (cmd_simulate->parsed()) return RunSimulateCommand(simulate);
     return RunScenes();
   } catch (const SceneError& e) {
     std::fprintf(stderr, "hrad: error: %s\n", e.what());

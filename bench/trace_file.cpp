@@ -118,16 +118,23 @@ std::optional<Trace> ReadTrace(const std::string& path, std::string* why) {
            "-byte events, " + std::to_string(n) + " of them: not this format";
     return std::nullopt;
   }
-  std::stringstream rest;
-  rest << in.rdbuf();
-  const std::string bytes = rest.str();
-  if (bytes.size() != n * sizeof(TraceEvent)) {
-    *why = path + ": " + std::to_string(bytes.size()) + " bytes of events, the header says " +
+  // Read straight into the events (a trace can be gigabytes: no second copy).
+  const std::streampos at = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos size = in.tellg();
+  const uint64_t bytes = at >= 0 && size >= at ? static_cast<uint64_t>(size - at) : 0;
+  if (bytes != n * sizeof(TraceEvent)) {
+    *why = path + ": " + std::to_string(bytes) + " bytes of events, the header says " +
            std::to_string(n) + " x " + std::to_string(sizeof(TraceEvent)) + " (cut short?)";
     return std::nullopt;
   }
+  in.seekg(at);
   t.events.resize(n);
-  if (n > 0) std::memcpy(t.events.data(), bytes.data(), bytes.size());
+  if (n > 0 && !in.read(reinterpret_cast<char*>(t.events.data()),
+                        static_cast<std::streamsize>(bytes))) {
+    *why = path + ": cannot read its events";
+    return std::nullopt;
+  }
   return t;
 }
 

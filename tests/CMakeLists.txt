@@ -89,6 +89,9 @@ target_compile_definitions(sweep_cli_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hra
 add_dependencies(sweep_cli_test hrad)
 hrad_add_test(figures_test nlohmann_json::nlohmann_json)
 hrad_add_test(trace_test hrad_bench hrad_variants)
+hrad_add_test(simulate_test hrad_bench)
+target_compile_definitions(simulate_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
+add_dependencies(simulate_test hrad)
 target_compile_definitions(trace_test PRIVATE HRAD_BINARY="$<TARGET_FILE:hrad>")
 add_dependencies(trace_test hrad)
 

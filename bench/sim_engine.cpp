@@ -1,0 +1,269 @@
+// The discrete-event core: see sim_engine.h.
+#include "bench/sim_engine.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace hrad {
+
+SimEngine::SimEngine(int procs, const SimMachine& machine, bool lures)
+    : procs_(procs), machine_(machine), lures_(lures) {}
+
+void SimEngine::Add(int proc, Item item) {
+  Proc& p = procs_[proc];
+  if (p.in_call)
+    p.added.push_back(item);
+  else
+    p.program.push_back(item);
+}
+
+void SimEngine::Ops(int proc, const SimOps* ops, bool receive) {
+  if (ops->empty()) return;
+  Item i;
+  i.step = Step::kOps;
+  i.cur = ops->data(), i.end = ops->data() + ops->size(), i.receive = receive;
+  Add(proc, i);
+}
+void SimEngine::Compute(int proc, uint64_t cycles) {
+  if (cycles == 0) return;
+  Item i;
+  i.step = Step::kOp;
+  i.op.kind = SimOpKind::kCompute, i.op.cycles = cycles;
+  Add(proc, i);
+}
+void SimEngine::Acquire(int proc, uint32_t mutex, LockClass c) {
+  Item i;
+  i.step = Step::kOp;
+  i.op.kind = SimOpKind::kAcquire, i.op.mutex = mutex, i.op.lock_class = static_cast<uint8_t>(c);
+  Add(proc, i);
+}
+void SimEngine::Release(int proc, uint32_t mutex, LockClass c) {
+  Item i;
+  i.step = Step::kOp;
+  i.op.kind = SimOpKind::kRelease, i.op.mutex = mutex, i.op.lock_class = static_cast<uint8_t>(c);
+  Add(proc, i);
+}
+void SimEngine::Then(int proc, int tag, int64_t arg) {
+  Item i;
+  i.step = Step::kCall;
+  i.tag = tag, i.arg = arg;
+  Add(proc, i);
+}
+void SimEngine::Wait(int proc, int condition) {
+  Item i;
+  i.step = Step::kWait;
+  i.tag = condition;
+  Add(proc, i);
+}
+void SimEngine::Arrive(int proc, int barrier) {
+  Item i;
+  i.step = Step::kArrive;
+  i.tag = barrier;
+  Add(proc, i);
+}
+
+void SimEngine::NotifyAll(int proc, int condition) {
+  if (condition >= static_cast<int>(conditions_.size())) return;
+  const uint64_t at = procs_[proc].now + machine_.handoff_cycles;
+  for (int q : conditions_[condition]) {
+    Proc& w = procs_[q];
+    w.blocked = false;
+    const uint64_t wake = std::max(w.since, at);
+    counts_.idle += wake - w.since;
+    w.now = wake;
+    Ready(q);
+  }
+  conditions_[condition].clear();
+}
+
+SimEngine::Mutex& SimEngine::MutexFor(uint32_t id, uint8_t c) {
+  if (c >= mutexes_.size()) mutexes_.resize(c + 1);
+  std::vector<Mutex>& v = mutexes_[c];
+  if (id >= v.size()) v.resize(id + 1);
+  return v[id];
+}
+
+uint64_t SimEngine::Migration(Mutex& m, int proc, uint8_t c) {
+  const uint64_t cost = m.last >= 0 && m.last != proc && c < kLockClasses
+                            ? machine_.migration_cycles[c] : 0;
+  m.last = proc;
+  counts_.migration[c] += cost;
+  return cost;
+}
+
+int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive) {
+  Mutex& m = MutexFor(op.mutex, op.lock_class);
+  Proc& p = procs_[proc];
+  if (m.owner < 0) {
+    m.owner = proc;
+    ++counts_.acquisitions[op.lock_class];
+    const uint64_t cost = Migration(m, proc, op.lock_class);
+    p.now += cost;
+    return cost > 0 ? 2 : 1;
+  }
+  if (m.owner == proc) throw std::logic_error("simulate: a processor re-acquires its own lock");
+  if (receive && lures_ && op.lock_class == static_cast<uint8_t>(LockClass::kReceiver)) {
+    p.lured.push_back(op.mutex);  // the receive protocol's try_lock failed: a lure
+    ++counts_.lures;
+    return 1;
+  }
+  ++counts_.acquisitions[op.lock_class];
+  ++counts_.contended[op.lock_class];
+  m.waiters.push_back(proc);
+  p.blocked = true;
+  p.since = p.now;
+  return 0;
+}
+
+void SimEngine::DoRelease(int proc, const SimOp& op) {
+  Proc& p = procs_[proc];
+  if (op.lock_class == static_cast<uint8_t>(LockClass::kReceiver)) {
+    const auto it = std::find(p.lured.begin(), p.lured.end(), op.mutex);
+    if (it != p.lured.end()) {
+      p.lured.erase(it);
+      return;
+    }
+  }
+  Mutex& m = MutexFor(op.mutex, op.lock_class);
+  if (m.owner != proc) throw std::logic_error("simulate: a release of a lock not held");
+  m.owner = -1;
+  if (m.waiters.empty()) return;
+  const int q = m.waiters.front();
+  m.waiters.pop_front();
+  m.owner = q;
+  Proc& w = procs_[q];
+  w.blocked = false;
+  const uint64_t at = std::max(w.since, p.now + machine_.handoff_cycles);
+  counts_.lock_wait[op.lock_class] += at - w.since;
+  w.now = at + Migration(m, q, op.lock_class);
+  Ready(q);
+}
+
+void SimEngine::Advance(int proc, SimProtocol& protocol) {
+  Proc& p = procs_[proc];
+  while (!p.program.empty()) {
+    Item& it = p.program.front();
+    switch (it.step) {
+      case Step::kOps:
+      case Step::kOp: {
+        const bool single = it.step == Step::kOp;
+        while (single || it.cur < it.end) {
+          const SimOp& op = single ? it.op : *it.cur;
+          const bool receive = it.receive;
+          if (!single) ++it.cur;
+          bool stop = false;
+          switch (op.kind) {
+            case SimOpKind::kCompute:
+              p.now += op.cycles;
+              counts_.compute += op.cycles;
+              stop = op.cycles > 0;
+              break;
+            case SimOpKind::kAcquire: {
+              const int got = DoAcquire(proc, op, receive);
+              if (got == 0) {
+                if (single || it.cur == it.end) p.program.pop_front();
+                return;  // blocked: resumed by the release that hands it the lock
+              }
+              stop = got == 2;  // its clock moved: back in time order
+              break;
+            }
+            case SimOpKind::kRelease:
+              DoRelease(proc, op);
+              break;
+            case SimOpKind::kMark:
+              break;
+          }
+          if (single) {
+            p.program.pop_front();
+            if (stop) return Ready(proc);
+            break;
+          }
+          if (stop) {
+            if (it.cur == it.end) p.program.pop_front();
+            return Ready(proc);
+          }
+        }
+        if (!single && !p.program.empty() && &p.program.front() == &it && it.cur == it.end)
+          p.program.pop_front();
+        break;
+      }
+      case Step::kCall: {
+        const int tag = it.tag;
+        const int64_t arg = it.arg;
+        p.program.pop_front();
+        p.in_call = true;
+        protocol.Call(*this, proc, tag, arg);
+        p.in_call = false;
+        p.program.insert(p.program.begin(), p.added.begin(), p.added.end());
+        p.added.clear();
+        break;
+      }
+      case Step::kWait: {
+        const int c = it.tag;
+        p.program.pop_front();
+        if (c >= static_cast<int>(conditions_.size())) conditions_.resize(c + 1);
+        conditions_[c].push_back(proc);
+        p.blocked = true;
+        p.since = p.now;
+        return;
+      }
+      case Step::kArrive: {
+        const int b = it.tag;
+        p.program.pop_front();
+        if (b >= static_cast<int>(barriers_.size())) barriers_.resize(b + 1);
+        std::vector<int>& arrived = barriers_[b];
+        arrived.push_back(proc);
+        p.since = p.now;
+        if (static_cast<int>(arrived.size()) < procs()) {
+          p.blocked = true;
+          return;
+        }
+        // The last to arrive (the latest: events run in time order) lets everyone go.
+        for (int q : arrived) {
+          Proc& w = procs_[q];
+          counts_.idle += p.now - w.since;
+          w.now = p.now;
+          w.blocked = false;
+          if (q != proc) Ready(q);
+        }
+        arrived.clear();
+        break;
+      }
+    }
+  }
+}
+
+uint64_t SimEngine::Run(SimProtocol& protocol) {
+  for (int i = 0; i < procs(); ++i) {
+    procs_[i].in_call = true;
+    protocol.Start(*this, i);
+    procs_[i].in_call = false;
+    procs_[i].program.assign(procs_[i].added.begin(), procs_[i].added.end());
+    procs_[i].added.clear();
+    Ready(i);
+  }
+  std::vector<uint64_t> finished(procs(), 0);
+  std::vector<bool> done(procs(), false);
+  while (!ready_.empty()) {
+    const auto [t, proc] = ready_.top();
+    ready_.pop();
+    Proc& p = procs_[proc];
+    if (p.blocked || t != p.now || done[proc]) continue;  // a stale entry
+    Advance(proc, protocol);
+    if (!p.blocked && p.program.empty()) {
+      done[proc] = true;
+      finished[proc] = p.now;
+    }
+  }
+  uint64_t end = 0;
+  for (int i = 0; i < procs(); ++i) {
+    if (!done[i])
+      throw std::logic_error("simulate: processor " + std::to_string(i) +
+                             " never finished (the protocol left it waiting)");
+    end = std::max(end, finished[i]);
+  }
+  for (int i = 0; i < procs(); ++i) counts_.final_barrier += end - finished[i];
+  return end;
+}
+
+}  // namespace hrad

@@ -1,0 +1,116 @@
+// The discrete-event core of `hrad simulate`: P virtual processors, each running a program
+// of pieces (a workload's compute stretches and lock operations) and protocol calls, in
+// global time order. Mutexes are FIFO: a release hands the lock to the longest waiter, who
+// resumes `handoff` cycles later; a condition wakes its waiters `handoff` cycles after the
+// notify; a barrier lets all go when the last arrives. Every cycle of every processor is
+// in one bucket: compute, lock wait by class, idle (waiting for a task or at a barrier
+// inside the run), or the final barrier, so the buckets add up to P x the simulated time.
+// With a calibration, a critical section whose mutex was last held by another processor
+// starts later by its class's migration cycles (a bucket of its own).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <queue>
+#include <vector>
+
+#include "bench/sim_workload.h"
+#include "solver/sync.h"
+
+namespace hrad {
+
+struct SimCounts {
+  uint64_t compute = 0, idle = 0, final_barrier = 0;
+  std::array<uint64_t, kLockClasses> lock_wait{}, acquisitions{}, contended{};
+  std::array<uint64_t, kLockClasses> migration{};  // cache-line migration, by lock class
+  int64_t lures = 0;  // receiver sections run into a lure because the lock was taken
+};
+
+// What the machine adds when work is shared (sim_workload.h's SimCalibration).
+struct SimMachine {
+  uint64_t handoff_cycles = 0;
+  std::array<uint64_t, kLockClasses> migration_cycles{};
+};
+
+class SimEngine;
+
+// A variant's protocol: called when a processor's program reaches one of its calls.
+class SimProtocol {
+ public:
+  virtual ~SimProtocol() = default;
+  virtual void Start(SimEngine& engine, int proc) = 0;
+  virtual void Call(SimEngine& engine, int proc, int tag, int64_t arg) = 0;
+};
+
+class SimEngine {
+ public:
+  // `lures`: a receiver section whose lock is taken runs without it (into a lure) instead
+  // of waiting, as the receive protocol's try_lock does.
+  SimEngine(int procs, const SimMachine& machine, bool lures);
+
+  // Program steps for `proc`, run before whatever it had left, in the order added.
+  void Ops(int proc, const SimOps* ops, bool receive = false);
+  void Compute(int proc, uint64_t cycles);
+  void Acquire(int proc, uint32_t mutex, LockClass c);
+  void Release(int proc, uint32_t mutex, LockClass c);
+  void Then(int proc, int tag, int64_t arg = 0);
+  void Wait(int proc, int condition);
+  void Arrive(int proc, int barrier);
+  // Wakes every processor waiting on `condition`.
+  void NotifyAll(int proc, int condition);
+
+  uint64_t now(int proc) const { return procs_[proc].now; }
+  int procs() const { return static_cast<int>(procs_.size()); }
+
+  // Runs to the end; the simulated time in cycles (the last processor's finish).
+  uint64_t Run(SimProtocol& protocol);
+  const SimCounts& counts() const { return counts_; }
+
+ private:
+  enum class Step : uint8_t { kOps, kOp, kCall, kWait, kArrive };
+  struct Item {
+    Step step = Step::kOp;
+    bool receive = false;
+    const SimOp* cur = nullptr;
+    const SimOp* end = nullptr;
+    SimOp op;
+    int tag = 0;
+    int64_t arg = 0;
+  };
+  struct Proc {
+    uint64_t now = 0, since = 0;
+    std::deque<Item> program;
+    std::vector<Item> added;  // steps added by the call being made, put in front after it
+    bool in_call = false;
+    bool blocked = false;
+    std::vector<uint32_t> lured;  // receiver mutexes whose section runs into a lure
+  };
+  struct Mutex {
+    int owner = -1;
+    int last = -1;  // the last processor that held it
+    std::deque<int> waiters;
+  };
+  void Add(int proc, Item item);
+  // Runs `proc` until it blocks, advances its clock, or ends; false once it ended.
+  void Advance(int proc, SimProtocol& protocol);
+  // 0: blocked; 1: acquired; 2: acquired, later by a migration (the clock moved)
+  int DoAcquire(int proc, const SimOp& op, bool receive);
+  uint64_t Migration(Mutex& m, int proc, uint8_t c);
+  void DoRelease(int proc, const SimOp& op);
+  Mutex& MutexFor(uint32_t id, uint8_t c);
+  void Ready(int proc) { ready_.push({procs_[proc].now, proc}); }
+
+  std::vector<Proc> procs_;
+  SimMachine machine_;
+  bool lures_;
+  std::vector<std::vector<Mutex>> mutexes_;  // by class, by number
+  std::vector<std::vector<int>> conditions_;
+  std::vector<std::vector<int>> barriers_;
+  std::priority_queue<std::pair<uint64_t, int>, std::vector<std::pair<uint64_t, int>>,
+                      std::greater<>>
+      ready_;
+  SimCounts counts_;
+};
+
+}  // namespace hrad

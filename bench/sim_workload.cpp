@@ -1,0 +1,543 @@
+// A trace cut into the pieces of its variant's protocol: see sim_workload.h.
+#include "bench/sim_workload.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+#include "solver/sync.h"
+
+namespace hrad {
+namespace {
+
+constexpr uint8_t kTaskManagerClass = static_cast<uint8_t>(LockClass::kTaskManager);
+constexpr uint8_t kSortedListClass = static_cast<uint8_t>(LockClass::kSortedList);
+
+struct Bad : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One worker's events as a line of steps on its own clock with every wait cut out: lock
+// waits [request, acquired), idle waits and the barrier; each step handed to `emit` in
+// order (a line is several times its trace's size: it is never held whole). Raw TSC stays
+// on the marks.
+struct Span {
+  uint64_t first = 0, last = 0;  // raw TSC of the worker's first and last event
+};
+
+// A worker's own clock: raw TSC less every wait before it (lock waits [request, acquired),
+// idle waits, the barrier; merged, since a relock's wait lies inside an idle one).
+class OwnClock {
+ public:
+  OwnClock(const TraceEvent* ev, size_t n) {
+    std::vector<std::pair<uint64_t, uint64_t>> cut;
+    for (size_t i = 0; i < n; ++i) {
+      const TraceEvent& e = ev[i];
+      if (e.kind == TraceKind::kLock && e.mid > e.start) cut.push_back({e.start, e.mid});
+      if ((e.kind == TraceKind::kIdle || e.kind == TraceKind::kBarrier) && e.end > e.start)
+        cut.push_back({e.start, e.end});
+    }
+    std::sort(cut.begin(), cut.end());
+    for (const auto& c : cut) {
+      if (!merged_.empty() && c.first <= merged_.back().second)
+        merged_.back().second = std::max(merged_.back().second, c.second);
+      else
+        merged_.push_back(c);
+    }
+    before_.assign(merged_.size() + 1, 0);  // cut cycles before interval i
+    for (size_t i = 0; i < merged_.size(); ++i)
+      before_[i + 1] = before_[i] + (merged_[i].second - merged_[i].first);
+  }
+  uint64_t operator()(uint64_t t) const {
+    const size_t i = std::upper_bound(merged_.begin(), merged_.end(),
+                                      std::pair<uint64_t, uint64_t>(t, ~uint64_t{0})) -
+                     merged_.begin();  // intervals starting at or before t
+    if (i == 0) return t;
+    const auto& m = merged_[i - 1];
+    return t >= m.second ? t - before_[i] : m.first - before_[i - 1];
+  }
+
+ private:
+  std::vector<std::pair<uint64_t, uint64_t>> merged_;
+  std::vector<uint64_t> before_;
+};
+
+template <class Emit>
+Span MakeTimeline(const TraceEvent* ev, size_t n, Emit&& emit) {
+  Span line;
+  if (n == 0) return line;
+  const OwnClock own(ev, n);
+  // Points (an event's start or end): releases before marks before acquisitions at one
+  // instant. 16 bytes each: a trace can hold tens of millions of events.
+  struct Point {
+    uint64_t t;
+    uint32_t event;
+    uint8_t order;  // 0 a release, 1 a mark, 2 an acquisition
+    uint8_t end;    // the event's end (a release, or the end of a phase or transfer)
+  };
+  std::vector<Point> points;
+  points.reserve(2 * n);
+  line.first = ~0ULL;
+  for (size_t i = 0; i < n; ++i) {
+    const TraceEvent& e = ev[i];
+    const uint32_t k = static_cast<uint32_t>(i);
+    line.first = std::min(line.first, e.start);
+    line.last = std::max(line.last, e.end);
+    switch (e.kind) {
+      case TraceKind::kLock:
+        points.push_back({e.mid, k, 2, 0});
+        points.push_back({e.end, k, 0, 1});
+        break;
+      case TraceKind::kPhase:
+        if (e.code != static_cast<uint8_t>(Phase::kReceivers)) break;
+        [[fallthrough]];
+      case TraceKind::kTransfer:
+        points.push_back({e.start, k, 1, 0});
+        points.push_back({e.end, k, 1, 1});
+        break;
+      case TraceKind::kShot:
+      case TraceKind::kLure:
+      case TraceKind::kIdle:
+        points.push_back({e.start, k, 1, 0});
+        break;
+      case TraceKind::kBarrier:
+        break;
+    }
+  }
+  std::stable_sort(points.begin(), points.end(), [](const Point& x, const Point& y) {
+    return x.t != y.t ? x.t < y.t : x.order < y.order;
+  });
+  uint64_t clock = own(line.first);
+  for (const Point& p : points) {
+    const uint64_t at = own(p.t);
+    if (at > clock) emit(SimOp{SimOpKind::kCompute, 0, 0, 0, 0, 0, at - clock});
+    clock = std::max(clock, at);
+    const TraceEvent& e = ev[p.event];
+    SimOp op;
+    if (e.kind == TraceKind::kLock) {
+      op.kind = p.end ? SimOpKind::kRelease : SimOpKind::kAcquire;
+      op.lock_class = e.code;
+      op.mutex = e.a;
+    } else {
+      op.kind = SimOpKind::kMark;
+      op.mark = static_cast<uint8_t>(e.kind);
+      op.code = p.end ? static_cast<uint8_t>(e.code | 0x80) : e.code;  // 0x80: the end
+      op.mutex = e.a, op.b = e.b;
+      op.cycles = p.end ? e.end : e.start;
+    }
+    emit(op);
+  }
+  return line;
+}
+
+bool IsMark(const SimOp& op, TraceKind kind) {
+  return op.kind == SimOpKind::kMark && op.mark == static_cast<uint8_t>(kind);
+}
+
+// A worker's line cut at its task-manager sections: gap, section, gap, section, …
+struct Piece {
+  bool section = false;
+  SimOps ops;  // without the section's own acquire and release
+  int shot_begin = -1;  // the emitter selected in it (a shot mark, code 0)
+  uint64_t shot_at = 0;
+  int finish = -1;      // the emitter finished in it (code 1)
+  uint64_t finish_at = 0;
+  int transfer_emitter = -1, transfer_receiver = -1;  // its first whole transfer
+  uint64_t transfer_at = 0;
+  bool receivers = false;  // a receivers phase inside
+};
+
+class PieceCutter {
+ public:
+  PieceCutter() : pieces_(1) {}
+  void Add(const SimOp& op) {
+    const bool tm = (op.kind == SimOpKind::kAcquire || op.kind == SimOpKind::kRelease) &&
+                    op.lock_class == kTaskManagerClass;
+    if (tm && op.kind == SimOpKind::kAcquire) {
+      if (depth_++ == 0) {
+        Close();
+        pieces_.back().section = true;
+        return;
+      }
+    } else if (tm && op.kind == SimOpKind::kRelease) {
+      if (depth_ == 0) throw Bad("a task-manager release without its acquisition");
+      if (--depth_ == 0) {
+        Close();
+        return;
+      }
+    }
+    Piece& p = pieces_.back();
+    if (IsMark(op, TraceKind::kShot)) {
+      if (op.code == 0 && p.shot_begin < 0) p.shot_begin = static_cast<int>(op.mutex), p.shot_at = op.cycles;
+      if (op.code == 1 && p.finish < 0) p.finish = static_cast<int>(op.mutex), p.finish_at = op.cycles;
+    } else if (IsMark(op, TraceKind::kTransfer) && op.code == 0 && p.transfer_emitter < 0) {
+      p.transfer_emitter = static_cast<int>(op.mutex), p.transfer_receiver = static_cast<int>(op.b);
+      p.transfer_at = op.cycles;
+    } else if (IsMark(op, TraceKind::kPhase)) {
+      p.receivers = true;
+    }
+    p.ops.push_back(op);
+  }
+  std::vector<Piece> Take() {
+    pieces_.back().ops.shrink_to_fit();
+    return std::move(pieces_);
+  }
+
+ private:
+  void Close() {
+    pieces_.back().ops.shrink_to_fit();
+    pieces_.emplace_back();
+  }
+  std::vector<Piece> pieces_;
+  int depth_ = 0;
+};
+
+// The shots of a run in the order selected (shot marks of code 0 on every worker), and
+// which of them an emitter's event at raw time t belongs to.
+class ShotIndex {
+ public:
+  void Add(int emitter, uint64_t at) { begins_.push_back({at, emitter}); }
+  void Done() {
+    std::sort(begins_.begin(), begins_.end());
+    for (size_t i = 0; i < begins_.size(); ++i)
+      by_emitter_[begins_[i].second].push_back({begins_[i].first, static_cast<int>(i)});
+  }
+  size_t size() const { return begins_.size(); }
+  int emitter(size_t i) const { return begins_[i].second; }
+  // The last shot of `emitter` selected at or before t.
+  int Find(int emitter, uint64_t t) const {
+    const auto it = by_emitter_.find(emitter);
+    if (it == by_emitter_.end()) return -1;
+    const auto& v = it->second;
+    const auto at = std::upper_bound(v.begin(), v.end(), std::make_pair(t, 1 << 30));
+    return at == v.begin() ? -1 : std::prev(at)->second;
+  }
+
+ private:
+  std::vector<std::pair<uint64_t, int>> begins_;
+  std::map<int, std::vector<std::pair<uint64_t, int>>> by_emitter_;
+};
+
+void Append(SimOps& to, const SimOps& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+// Transfer and emitter variants: every worker's pieces joined into the run's shots.
+void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
+  ShotIndex index;
+  for (const std::vector<Piece>& list : pieces)
+    for (const Piece& p : list)
+      if (p.section && p.shot_begin >= 0) index.Add(p.shot_begin, p.shot_at);
+  index.Done();
+  w.shots.resize(index.size());
+  for (size_t i = 0; i < index.size(); ++i) w.shots[i].emitter = index.emitter(i);
+  std::vector<std::vector<std::pair<uint64_t, SimTransfer>>> taken(index.size());
+  uint64_t plain = 0, plain_count = 0, tail = 0;
+  int64_t tasks = 0;
+  const bool emitter_level = w.variant == "emitter";
+  for (std::vector<Piece>& list : pieces) {
+    for (size_t i = 0; i < list.size(); ++i) {
+      Piece& p = list[i];
+      if (p.section) {
+        if (p.shot_begin >= 0) {
+          const int s = index.Find(p.shot_begin, p.shot_at);
+          SimShot& shot = w.shots[s];
+          shot.select = std::move(p.ops);
+          // What follows the selection: the whole shot (emitter level), or the receivers
+          // found outside the lock (transfer level with lures; without, they are inside).
+          if (i + 1 < list.size() && !list[i + 1].section) {
+            Piece& next = list[i + 1];
+            if (emitter_level) {
+              shot.body = std::move(next.ops);
+              ++i, ++tasks;
+            } else if (w.lures && next.receivers && next.transfer_emitter < 0 && next.finish < 0) {
+              shot.receivers = std::move(next.ops);
+              ++i;
+            }
+          }
+        } else {
+          plain += ComputeCycles(p.ops), ++plain_count;
+        }
+        continue;
+      }
+      if (!emitter_level && p.transfer_emitter >= 0) {
+        const int s = index.Find(p.transfer_emitter, p.transfer_at);
+        if (s < 0) throw Bad("a transfer from emitter " + std::to_string(p.transfer_emitter) +
+                             " before its selection");
+        taken[s].push_back({p.transfer_at, SimTransfer{p.transfer_receiver, std::move(p.ops)}});
+        ++tasks;
+      } else if (!emitter_level && p.finish >= 0) {
+        const int s = index.Find(p.finish, p.finish_at);
+        if (s < 0) throw Bad("emitter " + std::to_string(p.finish) + " finished, never selected");
+        Append(w.shots[s].finish, p.ops);
+      } else {
+        tail += ComputeCycles(p.ops);
+      }
+    }
+    list.clear();
+    list.shrink_to_fit();
+  }
+  for (size_t s = 0; s < taken.size(); ++s) {
+    std::stable_sort(taken[s].begin(), taken[s].end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (auto& t : taken[s]) w.shots[s].transfers.push_back(std::move(t.second));
+  }
+  w.section_cycles = plain_count > 0 ? plain / plain_count : 0;
+  w.tail_cycles = tasks > 0 ? tail / static_cast<uint64_t>(tasks) : 0;
+}
+
+// Element level, from one worker: per shot three stretches between its barriers (idle
+// marks): advance (choosing the emitter), plan (its receivers and their order), and its
+// transfers, each up to the next (the receiver's push/pull and key with it).
+void AssembleElement(SimWorkload& w, const SimOps& line) {
+  std::vector<SimOps> groups(1);
+  for (const SimOp& op : line) {
+    if (IsMark(op, TraceKind::kIdle)) {
+      groups.emplace_back();
+      continue;
+    }
+    groups.back().push_back(op);
+  }
+  if (groups.size() < 2 || groups.size() % 3 != 2)
+    throw Bad("the element level's barriers (" + std::to_string(groups.size() - 1) +
+              ") are not three per shot plus one");
+  const size_t shots = (groups.size() - 2) / 3;
+  uint64_t tail = 0;
+  int64_t tasks = 0;
+  for (size_t s = 0; s < shots; ++s) {
+    SimShot shot;
+    shot.advance = std::move(groups[3 * s]);
+    // Culling inside the plan: the receivers phase, which workers share in blocks.
+    bool in_receivers = false;
+    for (const SimOp& op : groups[3 * s + 1]) {
+      if (IsMark(op, TraceKind::kPhase)) in_receivers = !(op.code & 0x80);
+      if (in_receivers && op.kind == SimOpKind::kCompute)
+        shot.culling_cycles += op.cycles;
+      else
+        shot.plan.push_back(op);
+    }
+    const SimOps& body = groups[3 * s + 2];
+    SimTransfer* current = nullptr;
+    for (const SimOp& op : body) {
+      if (IsMark(op, TraceKind::kTransfer) && op.code == 0) {
+        shot.emitter = static_cast<int>(op.mutex);
+        shot.transfers.push_back({static_cast<int>(op.b), {}});
+        current = &shot.transfers.back();
+      }
+      (current ? current->body : shot.body).push_back(op);
+    }
+    tasks += static_cast<int64_t>(shot.transfers.size());
+    w.shots.push_back(std::move(shot));
+  }
+  for (size_t g = 3 * shots; g < groups.size(); ++g) tail += ComputeCycles(groups[g]);
+  w.serial_cycles += tail;  // the last advance (it finds the run converged)
+}
+
+// A naive trace simulated with the optimized list: its sorted-list sections go (the
+// optimized list's update is one atomic store and takes no lock).
+int64_t DropSortedList(SimOps& ops) {
+  int64_t dropped = 0;
+  SimOps kept;
+  kept.reserve(ops.size());
+  int depth = 0;
+  for (const SimOp& op : ops) {
+    const bool sl = (op.kind == SimOpKind::kAcquire || op.kind == SimOpKind::kRelease) &&
+                    op.lock_class == kSortedListClass;
+    if (sl && op.kind == SimOpKind::kAcquire) {
+      ++depth;
+      ++dropped;
+      continue;
+    }
+    if (sl && op.kind == SimOpKind::kRelease) {
+      depth = std::max(0, depth - 1);
+      continue;
+    }
+    if (depth > 0 && op.kind == SimOpKind::kCompute) continue;
+    kept.push_back(op);
+  }
+  ops.swap(kept);
+  return dropped;
+}
+
+// The median handoff of the traced run's contended acquisitions: from the holder's release
+// to the waiter's acquisition, on each mutex; and per class the mean own-clock hold after
+// the same worker's and after another's.
+struct LockHold {
+  uint64_t mid, hold;
+  uint32_t mutex;
+  uint16_t worker;
+  uint8_t lock_class;
+};
+
+void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
+             SimCalibration& c) {
+  std::sort(holds.begin(), holds.end(), [](const LockHold& x, const LockHold& y) {
+    return std::tie(x.lock_class, x.mutex, x.mid) < std::tie(y.lock_class, y.mutex, y.mid);
+  });
+  std::array<double, kLockClasses> same{}, other{};
+  for (size_t i = 1; i < holds.size(); ++i) {
+    const LockHold &h = holds[i], &prev = holds[i - 1];
+    if (h.lock_class != prev.lock_class || h.mutex != prev.mutex || h.lock_class >= kLockClasses) continue;
+    if (h.worker == prev.worker)
+      same[h.lock_class] += static_cast<double>(h.hold), ++c.same_count[h.lock_class];
+    else
+      other[h.lock_class] += static_cast<double>(h.hold), ++c.other_count[h.lock_class];
+  }
+  for (int k = 0; k < kLockClasses; ++k) {
+    c.same_hold[k] = c.same_count[k] > 0 ? same[k] / c.same_count[k] : 0;
+    c.other_hold[k] = c.other_count[k] > 0 ? other[k] / c.other_count[k] : 0;
+    if (c.same_count[k] >= 20 && c.other_count[k] >= 20 && c.other_hold[k] > c.same_hold[k])
+      c.migration_cycles[k] = static_cast<uint64_t>(c.other_hold[k] - c.same_hold[k]);
+  }
+  // Handoffs: a contended acquisition right after the previous holder's release.
+  std::map<std::pair<uint8_t, uint32_t>, std::vector<const TraceEvent*>> by_mutex;
+  for (const TraceEvent& e : events)
+    if (e.kind == TraceKind::kLock) by_mutex[{e.code, e.a}].push_back(&e);
+  std::vector<uint64_t> gaps;
+  for (auto& [key, v] : by_mutex) {
+    std::sort(v.begin(), v.end(), [](const TraceEvent* x, const TraceEvent* y) { return x->mid < y->mid; });
+    for (size_t i = 1; i < v.size(); ++i)
+      if (v[i]->mid > v[i]->start && v[i - 1]->end >= v[i]->start && v[i - 1]->end <= v[i]->mid)
+        gaps.push_back(v[i]->mid - v[i - 1]->end);
+  }
+  c.handoffs = static_cast<int64_t>(gaps.size());
+  // Too few to be a latency rather than an accident of two events.
+  if (gaps.size() < 20) return;
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  c.handoff_cycles = gaps[gaps.size() / 2];
+}
+
+std::vector<uint64_t> EventsPerWorker(const Trace& trace) {
+  const std::vector<uint64_t> per_worker =
+      trace.header.value("events_per_worker", std::vector<uint64_t>{});
+  uint64_t total = 0;
+  for (uint64_t k : per_worker) total += k;
+  if (total != trace.events.size()) throw Bad("events per worker do not add up to the events");
+  return per_worker;
+}
+
+// Every lock event's own-clock hold (its nested waits taken out), worker by worker.
+std::vector<LockHold> Holds(const Trace& trace) {
+  std::vector<LockHold> holds;
+  size_t at = 0;
+  for (uint64_t k : EventsPerWorker(trace)) {
+    const TraceEvent* ev = trace.events.data() + at;
+    const OwnClock own(ev, k);
+    for (size_t i = 0; i < k; ++i)
+      if (ev[i].kind == TraceKind::kLock)
+        holds.push_back({ev[i].mid, own(ev[i].end) - own(ev[i].mid), ev[i].a, ev[i].worker, ev[i].code});
+    at += k;
+  }
+  return holds;
+}
+
+}  // namespace
+
+std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
+  SimCalibration c;
+  try {
+    if (!trace.header.value("complete", false)) throw Bad("the trace is cut short");
+    const std::vector<uint64_t> per_worker = EventsPerWorker(trace);
+    if (per_worker.size() < 2)
+      throw Bad("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
+    Measure(Holds(trace), trace.events, c);
+  } catch (const std::exception& e) {
+    *why = e.what();
+    return std::nullopt;
+  }
+  return c;
+}
+
+uint64_t ComputeCycles(const SimOps& ops) {
+  uint64_t c = 0;
+  for (const SimOp& op : ops)
+    if (op.kind == SimOpKind::kCompute) c += op.cycles;
+  return c;
+}
+
+std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string& queue,
+                                           std::string* why) {
+  const nlohmann::json& h = trace.header;
+  SimWorkload w;
+  try {
+    if (!h.value("complete", false))
+      throw Bad("the trace is cut short (it reached --trace-max-mib): record it again with more");
+    if (!h.contains("options"))
+      throw Bad("the trace has no mechanisms in its header (recorded by an older hrad): record "
+                "it again");
+    w.variant = h.value("variant", "");
+    w.scene = h.value("scene", "");
+    w.traced_threads = h.value("threads", 1);
+    w.patches = h.value("patches", 0);
+    w.cycles_per_second = h.value("cycles_per_second", 0.0);
+    w.measured_wall_seconds = h.value("wall_seconds", 0.0);
+    w.measured = h.value("accounting", nlohmann::json::object());
+    const nlohmann::json& o = h["options"];
+    w.queue = o.value("queue", "");
+    w.lures = o.value("lures", true);
+    w.scheduler = o.value("scheduler", "");
+    if (w.variant != "transfer" && w.variant != "emitter" && w.variant != "element")
+      throw Bad("a trace of variant '" + w.variant +
+                "': hrad simulate models transfer, emitter and element");
+    if (w.variant == "transfer" && w.scheduler != "paper")
+      throw Bad("a trace of scheduler '" + w.scheduler +
+                "': the transfer level is modelled with the paper's task manager only");
+    if (w.variant == "element" && w.traced_threads != 1)
+      throw Bad("an element-level trace on " + std::to_string(w.traced_threads) +
+                " threads: the element level is simulated from a 1-thread trace");
+    if (!(w.cycles_per_second > 0)) throw Bad("no TSC rate in the header");
+    if (!queue.empty() && queue != w.queue) {
+      if (w.queue == "optimized")
+        throw Bad("the trace ran the optimized sorted list, which takes no lock: its naive "
+                  "sections were never recorded; record a trace with --queue naive");
+      if (queue != "optimized") throw Bad("--queue must be naive or optimized, not " + queue);
+    }
+    // Each worker's events are contiguous in the file; each becomes its line and then its
+    // pieces, one worker at a time (the lines are several times the trace's size).
+    const std::vector<uint64_t> per_worker = EventsPerWorker(trace);
+    if (per_worker.size() > 1) {
+      Measure(Holds(trace), trace.events, w.calibration);
+      w.calibration.from = "the trace itself";
+    } else {
+      w.calibration.from = "none (a 1-thread trace: no handoff or migration measured)";
+    }
+    std::vector<std::vector<Piece>> pieces;
+    SimOps element_line;
+    uint64_t first = ~0ULL, last = 0;
+    size_t at = 0;
+    for (uint64_t k : per_worker) {
+      Span span;
+      if (w.variant == "element") {
+        span = MakeTimeline(trace.events.data() + at, k,
+                            [&](const SimOp& op) { element_line.push_back(op); });
+      } else {
+        PieceCutter cut;
+        span = MakeTimeline(trace.events.data() + at, k, [&](const SimOp& op) { cut.Add(op); });
+        pieces.push_back(cut.Take());
+      }
+      at += k;
+      if (k > 0) first = std::min(first, span.first), last = std::max(last, span.last);
+    }
+    const uint64_t begin = h.value("begin_cycles", uint64_t{0}), end = h.value("end_cycles", uint64_t{0});
+    if (first <= last && end > begin)
+      w.serial_cycles = (end - begin) > (last - first) ? (end - begin) - (last - first) : 0;
+    if (w.variant == "element")
+      AssembleElement(w, element_line);
+    else
+      AssembleSections(w, pieces);
+    if (w.shots.empty()) throw Bad("no shots in the trace");
+    if (!queue.empty() && queue != w.queue) {
+      for (SimShot& s : w.shots) {
+        for (SimOps* ops : {&s.select, &s.receivers, &s.body, &s.finish, &s.advance, &s.plan})
+          w.sorted_list_sections_dropped += DropSortedList(*ops);
+        for (SimTransfer& t : s.transfers) w.sorted_list_sections_dropped += DropSortedList(t.body);
+      }
+      w.queue = queue;
+    }
+  } catch (const std::exception& e) {
+    *why = e.what();
+    return std::nullopt;
+  }
+  return w;
+}
+
+}  // namespace hrad

@@ -1,0 +1,427 @@
+// `hrad simulate` against known answers: synthetic traces in the shape the variants record
+// (independent equal tasks scale to P; one lock held through every task gives 1; a serial
+// set-up gives Amdahl's bound; a sorted-list lock held for a share f of every task
+// saturates at 1/f), the buckets adding up to P x time, a trace written and read back
+// identical, bad traces refused with exit 2, and real traced runs of every variant replayed
+// at their own thread count within a stated error of their measured time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bench/sim_workload.h"
+#include "bench/simulate.h"
+#include "bench/trace_file.h"
+#include "solver/sync.h"
+#include "tests/hrad_command.h"
+
+namespace hrad {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::CommandRun;
+using testing::Hrad;
+
+constexpr double kHz = 1e9;
+
+struct Task {
+  int receiver;
+  uint64_t cycles;
+  LockClass lock = LockClass::kCount;  // a lock held for the last `share` of the task
+  uint32_t mutex = 0;
+  double share = 0;
+};
+
+// One worker's events in the shape variants/task_manager.cpp records them (transfer level,
+// lures off, one thread), or, with `element`, in element_level.cpp's (barriers as idle).
+class Synthetic {
+ public:
+  explicit Synthetic(std::string variant = "transfer") : variant_(std::move(variant)) {}
+
+  void Shot(int emitter, const std::vector<Task>& tasks) {
+    if (variant_ == "element") return ElementShot(emitter, tasks);
+    Section([&] { Event(TraceKind::kShot, 0, t_, t_, t_, emitter); });
+    for (const Task& k : tasks) {
+      Section([] {});
+      Body(emitter, k);
+      Section([] {});
+    }
+    Event(TraceKind::kShot, 1, t_, t_, t_, emitter);
+    t_ += 10;
+    Section([] {});
+  }
+
+  // `serial`: cycles before the workers start (the run's serial set-up).
+  Trace Make(uint64_t serial = 0, const std::string& queue = "optimized") {
+    if (variant_ == "element") Idle();  // the last advance finds the run over
+    Trace t;
+    t.events = events_;
+    t.header = {{"format", "hrad trace"},
+                {"version", 1},
+                {"event_bytes", sizeof(TraceEvent)},
+                {"variant", variant_},
+                {"threads", 1},
+                {"scene", "synthetic"},
+                {"patches", 1000},
+                {"cycles_per_second", kHz},
+                {"begin_cycles", kStart - serial},
+                {"end_cycles", t_},
+                {"wall_seconds", static_cast<double>(t_ - (kStart - serial)) / kHz},
+                {"accounting", {{"lock_wait_seconds", json::object()}}},
+                {"options",
+                 {{"queue", queue}, {"lures", false}, {"lazy_copy", true},
+                  {"arena", "thread"}, {"scheduler", "paper"}}},
+                {"complete", true},
+                {"dropped_events", 0},
+                {"workers", 1},
+                {"events", events_.size()},
+                {"events_per_worker", {events_.size()}}};
+    return t;
+  }
+
+ private:
+  static constexpr uint64_t kStart = 1'000'000'000'000;
+  void Event(TraceKind kind, uint8_t code, uint64_t start, uint64_t mid, uint64_t end,
+             uint32_t a = 0, uint32_t b = 0) {
+    events_.push_back(MakeTraceEvent(kind, code, start, mid, end, a, b));
+  }
+  // A task-manager section of 10 cycles around whatever `inside` records at its middle.
+  template <class F>
+  void Section(F&& inside) {
+    const uint64_t s = t_;
+    t_ += 5;
+    inside();
+    t_ += 5;
+    Event(TraceKind::kLock, static_cast<uint8_t>(LockClass::kTaskManager), s, s, t_, 1000);
+  }
+  void Body(int emitter, const Task& k) {
+    const uint64_t s = t_;
+    t_ += k.cycles;
+    Event(TraceKind::kTransfer, 0, s, s, t_, emitter, k.receiver);
+    if (k.lock != LockClass::kCount) {
+      const uint64_t held = static_cast<uint64_t>(std::llround(k.share * k.cycles));
+      Event(TraceKind::kLock, static_cast<uint8_t>(k.lock), t_ - held, t_ - held, t_, k.mutex);
+    }
+  }
+  void Idle() {
+    Event(TraceKind::kIdle, 0, t_, t_, t_ + 1);
+    t_ += 1;
+  }
+  void ElementShot(int emitter, const std::vector<Task>& tasks) {
+    t_ += 10;  // advance
+    Idle();
+    t_ += 10;  // plan
+    Idle();
+    for (const Task& k : tasks) Body(emitter, k);
+    Idle();
+  }
+
+  std::string variant_;
+  uint64_t t_ = kStart;
+  std::vector<TraceEvent> events_;
+};
+
+SimWorkload Workload(const Trace& t, const std::string& queue = "") {
+  std::string why;
+  std::optional<SimWorkload> w = ExtractWorkload(t, queue, &why);
+  EXPECT_TRUE(w) << why;
+  return w ? *w : SimWorkload{};
+}
+
+double SpeedUp(const SimWorkload& w, int p) {
+  return Simulate(w, 1, {}).seconds / Simulate(w, p, {}).seconds;
+}
+
+// Every cycle of every processor in one bucket.
+void ExpectAddsUp(const SimWorkload& w, const SimResult& r) {
+  uint64_t lock = 0;
+  for (uint64_t c : r.counts.lock_wait) lock += c;
+  for (uint64_t c : r.counts.migration) lock += c;
+  const uint64_t parallel = r.cycles - w.serial_cycles;
+  EXPECT_EQ(r.counts.compute + r.counts.idle + r.counts.final_barrier + lock,
+            static_cast<uint64_t>(r.threads) * parallel)
+      << r.threads << " processors";
+}
+
+std::vector<Task> Equal(int n, uint64_t cycles, int first_receiver = 100) {
+  std::vector<Task> v;
+  for (int i = 0; i < n; ++i) v.push_back({first_receiver + i, cycles});
+  return v;
+}
+
+TEST(SimulateSynthetic, IndependentEqualTasksScaleToP) {
+  Synthetic s;
+  for (int shot = 0; shot < 50; ++shot) s.Shot(shot, Equal(64, 1'000'000));
+  const SimWorkload w = Workload(s.Make());
+  ASSERT_EQ(w.shots.size(), 50u);
+  ASSERT_EQ(w.shots[0].transfers.size(), 64u);
+  EXPECT_NEAR(Simulate(w, 1, {}).seconds, s.Make().header["wall_seconds"].get<double>(), 1e-9);
+  for (int p : {1, 2, 4, 8, 16, 32, 64}) {
+    EXPECT_NEAR(SpeedUp(w, p), p, 0.01 * p) << p << " processors";
+    ExpectAddsUp(w, Simulate(w, p, {}));
+  }
+}
+
+TEST(SimulateSynthetic, OneLockHeldThroughEveryTaskGivesOne) {
+  Synthetic s;
+  std::vector<Task> tasks = Equal(64, 1'000'000);
+  for (Task& t : tasks) t.lock = LockClass::kAllocator, t.mutex = 7, t.share = 1.0;
+  constexpr int kShots = 20;
+  for (int shot = 0; shot < kShots; ++shot) s.Shot(shot, tasks);
+  const SimWorkload w = Workload(s.Make());
+  for (int p : {2, 8, 64}) {
+    const SimResult r = Simulate(w, p, {});
+    EXPECT_NEAR(SpeedUp(w, p), 1.0, 0.01) << p << " processors";
+    // Everyone but the holder waits, (P - 1) / P of P x time, but for the last P tasks, when
+    // those done with theirs wait at the end instead.
+    const double wait = static_cast<double>(r.counts.lock_wait[static_cast<int>(LockClass::kAllocator)]);
+    const double share = wait / (static_cast<double>(r.cycles) * p), full = (p - 1.0) / p;
+    EXPECT_LE(share, full) << p;
+    EXPECT_GE(share, full * (1 - static_cast<double>(p) / (kShots * 64)) - 0.01) << p;
+    ExpectAddsUp(w, r);
+  }
+}
+
+TEST(SimulateSynthetic, ASerialSetUpGivesAmdahlsBound) {
+  Synthetic s;
+  for (int shot = 0; shot < 50; ++shot) s.Shot(shot, Equal(64, 1'000'000));
+  const uint64_t parallel = static_cast<uint64_t>(Workload(s.Make()).shots.size()) * 64 * 1'000'000;
+  for (double serial_share : {0.05, 0.2, 0.5}) {
+    const uint64_t serial = static_cast<uint64_t>(serial_share / (1 - serial_share) * parallel);
+    const SimWorkload w = Workload(s.Make(serial));
+    for (int p : {2, 8, 64}) {
+      const double amdahl = 1 / (serial_share + (1 - serial_share) / p);
+      EXPECT_NEAR(SpeedUp(w, p), amdahl, 0.01 * amdahl) << serial_share << ", " << p;
+    }
+  }
+}
+
+TEST(SimulateSynthetic, ASortedListShareSaturatesAtItsInverse) {
+  // Naive sorted list: every receiver update under one lock, here a tenth of each task.
+  Synthetic s;
+  std::vector<Task> tasks = Equal(64, 1'000'000);
+  for (Task& t : tasks) t.lock = LockClass::kSortedList, t.mutex = 3, t.share = 0.1;
+  for (int shot = 0; shot < 40; ++shot) s.Shot(shot, tasks);
+  const SimWorkload w = Workload(s.Make(0, "naive"));
+  for (int p : {2, 4}) EXPECT_GE(SpeedUp(w, p), 0.97 * p) << p;  // far below saturation
+  for (int p : {16, 32, 64}) EXPECT_NEAR(SpeedUp(w, p), 10.0, 0.2) << p;  // the lock's bound
+  // The same trace with the optimized list (no lock): the sections go, and it scales.
+  const SimWorkload optimized = Workload(s.Make(0, "naive"), "optimized");
+  EXPECT_EQ(optimized.sorted_list_sections_dropped, 40 * 64);
+  EXPECT_NEAR(SpeedUp(optimized, 32), 32, 0.32);
+}
+
+TEST(SimulateSynthetic, ElementLevelSharesEachShot) {
+  Synthetic s("element");
+  for (int shot = 0; shot < 30; ++shot) s.Shot(shot, Equal(48, 1'000'000));
+  const SimWorkload w = Workload(s.Make());
+  ASSERT_EQ(w.shots.size(), 30u);
+  ASSERT_EQ(w.shots[0].transfers.size(), 48u);
+  for (int p : {1, 2, 4, 8, 16}) {
+    EXPECT_GE(SpeedUp(w, p), 0.97 * p) << p;
+    EXPECT_LE(SpeedUp(w, p), 1.0001 * p) << p;
+    ExpectAddsUp(w, Simulate(w, p, {}));
+  }
+  // One transfer far larger than the rest: whole, it would hold the shot; split, it does not.
+  Synthetic big("element");
+  for (int shot = 0; shot < 10; ++shot) {
+    std::vector<Task> tasks = Equal(15, 100'000);
+    tasks.push_back({99, 10'000'000});
+    big.Shot(shot, tasks);
+  }
+  const SimWorkload wb = Workload(big.Make());
+  const SimResult r = Simulate(wb, 8, {});
+  EXPECT_GT(r.splits, 0);
+  EXPECT_GT(SpeedUp(wb, 8), 6.0);
+}
+
+// Two workers taking one mutex in turns, a section after the other's costing 300 cycles more
+// than after one's own, every other acquisition waiting 50 cycles past the release: the
+// calibration measures both, and the simulator charges the migration where holders change.
+TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
+  std::vector<TraceEvent> w0, w1;
+  uint64_t t = 1'000'000;
+  int last = -1;
+  for (int i = 0; i < 200; ++i) {
+    const int worker = (i / 2) % 2;  // 0 0 1 1 0 0 …: half the acquisitions change holder
+    const uint64_t hold = worker == last ? 100 : 400;
+    const uint64_t start = worker == last ? t : t - 20;  // a changed holder had waited
+    const uint64_t mid = worker == last ? t : t + 50;
+    TraceEvent e = MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(LockClass::kSortedList),
+                                  start, mid, mid + hold, 5);
+    e.worker = static_cast<uint16_t>(worker);
+    (worker == 0 ? w0 : w1).push_back(e);
+    t = mid + hold;
+    last = worker;
+  }
+  Trace tr;
+  tr.events = w0;
+  tr.events.insert(tr.events.end(), w1.begin(), w1.end());
+  tr.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}}};
+  std::string why;
+  const std::optional<SimCalibration> c = Calibrate(tr, &why);
+  ASSERT_TRUE(c) << why;
+  const int k = static_cast<int>(LockClass::kSortedList);
+  EXPECT_EQ(c->migration_cycles[k], 300u);
+  EXPECT_EQ(c->handoff_cycles, 50u);
+  EXPECT_EQ(c->other_count[k], 99);
+  // A 1-worker trace has nothing to calibrate.
+  tr.header["events_per_worker"] = {tr.events.size()};
+  EXPECT_FALSE(Calibrate(tr, &why));
+
+  // Charged where the holder changes: a sorted-list share of every task costs more on two
+  // processors with a migration than without, and the buckets still add up.
+  Synthetic s;
+  std::vector<Task> tasks = Equal(64, 100'000);
+  for (Task& task : tasks) task.lock = LockClass::kSortedList, task.mutex = 3, task.share = 0.2;
+  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, tasks);
+  const SimWorkload w = Workload(s.Make(0, "naive"));
+  SimMachine machine;
+  machine.migration_cycles[k] = 10'000;
+  const SimResult plain = Simulate(w, 2, {}), shared = Simulate(w, 2, machine);
+  EXPECT_GT(shared.counts.migration[k], 0u);
+  EXPECT_GT(shared.cycles, plain.cycles);
+  ExpectAddsUp(w, shared);
+  EXPECT_EQ(Simulate(w, 1, machine).counts.migration[k], 0u);  // one processor: never
+}
+
+void WriteTraceFile(const Trace& t, const fs::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  out << "HRADTRACE 1\n" << t.header.dump() << "\n";
+  out.write(reinterpret_cast<const char*>(t.events.data()),
+            static_cast<std::streamsize>(t.events.size() * sizeof(TraceEvent)));
+}
+
+json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return json::parse(s.str());
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("hrad_simulate_test." + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(SimulateCli, RoundTripAndBadTraces) {
+  const fs::path dir = TempDir("cli");
+  Synthetic s;
+  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, Equal(16, 1'000'000));
+  const Trace t = s.Make();
+  WriteTraceFile(t, dir / "t.trace");
+  std::string why;
+  const std::optional<Trace> back = ReadTrace((dir / "t.trace").string(), &why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->header, t.header);
+  ASSERT_EQ(back->events.size(), t.events.size());
+  EXPECT_EQ(std::memcmp(back->events.data(), t.events.data(), t.events.size() * sizeof(TraceEvent)), 0);
+
+  CommandRun r = Hrad("simulate " + (dir / "t.trace").string() + " --threads 1,4,16 --json " +
+                      (dir / "s.json").string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json out = ReadJson(dir / "s.json");
+  EXPECT_EQ(out["simulated"], true);
+  ASSERT_EQ(out["configurations"].size(), 3u);
+  for (const json& c : out["configurations"]) {
+    EXPECT_EQ(c["simulated"], true);
+    EXPECT_NEAR(c["speedup_vs_one_thread"].get<double>(), c["threads"].get<double>(),
+                0.01 * c["threads"].get<double>());
+    EXPECT_NEAR(c["accounted_share"].get<double>(), 1.0, 1e-9);
+  }
+  EXPECT_NEAR(out["at_traced_threads"]["time_error"].get<double>(), 0.0, 1e-6);
+  EXPECT_FALSE(out["model"]["leaves_out"].empty());
+
+  const auto refused = [&](const std::string& args, const std::string& says) {
+    const CommandRun bad = Hrad("simulate " + args + " --json " + (dir / "bad.json").string() + " -q");
+    EXPECT_EQ(bad.status, 2) << args << "\n" << bad.output;
+    EXPECT_NE(bad.output.find(says), std::string::npos) << args << "\n" << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "bad.json")) << args;
+  };
+  // Cut short, a foreign file, a corrupt header, a missing file.
+  fs::copy_file(dir / "t.trace", dir / "cut.trace");
+  fs::resize_file(dir / "cut.trace", fs::file_size(dir / "cut.trace") - 13);
+  refused((dir / "cut.trace").string(), "cut short");
+  refused((dir / "s.json").string(), "not an hrad trace");
+  {
+    std::ofstream o(dir / "corrupt.trace");
+    o << "HRADTRACE 1\n{\"events\": 3, \"event_bytes\": 40, \"variant\n";
+  }
+  refused((dir / "corrupt.trace").string(), "bad header");
+  refused((dir / "none.trace").string(), "cannot read");
+  // Asked for what the trace cannot give.
+  refused((dir / "t.trace").string() + " --queue naive", "record a trace with --queue naive");
+  refused((dir / "t.trace").string() + " --variant emitter", "the trace ran transfer");
+  refused((dir / "t.trace").string() + " --threads 0", "--threads");
+  // A trace whose events break the protocol: the first selection's task-manager section
+  // gone (its shot mark is the first event, the section's lock the second).
+  Trace broken = t;
+  ASSERT_EQ(broken.events[1].kind, TraceKind::kLock);
+  broken.events.erase(broken.events.begin() + 1);
+  broken.header["events"] = broken.events.size();
+  broken.header["events_per_worker"] = {broken.events.size()};
+  WriteTraceFile(broken, dir / "broken.trace");
+  const CommandRun b = Hrad("simulate " + (dir / "broken.trace").string() + " --json " +
+                            (dir / "bad.json").string() + " -q");
+  EXPECT_EQ(b.status, 2) << b.output;
+  EXPECT_NE(b.output.find("cannot simulate"), std::string::npos) << b.output;
+}
+
+// Real runs: replayed at the thread count they were traced on, the simulation is the run.
+struct RealCase {
+  const char* name;
+  const char* args;
+  int threads;
+  double tolerance;  // on the simulated time against the measured wall
+};
+
+class SimulateReal : public ::testing::TestWithParam<RealCase> {};
+
+TEST_P(SimulateReal, ReplaysItsOwnRun) {
+  const RealCase& c = GetParam();
+  const fs::path dir = TempDir(c.name);
+  CommandRun r = Hrad(std::string("solve office-room --order 1 --epsilon 1e-2 --convergence 0.9 ") +
+                      c.args + " --threads " + std::to_string(c.threads) + " --trace " +
+                      (dir / "t.trace").string() + " --json " + (dir / "run.json").string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = Hrad("simulate " + (dir / "t.trace").string() + " --threads 1,2,8 --json " +
+           (dir / "s.json").string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json run = ReadJson(dir / "run.json"), sim = ReadJson(dir / "s.json");
+  const json& at = sim["at_traced_threads"];
+  EXPECT_NEAR(at["simulated_seconds"].get<double>() / run["stats"]["wall_seconds"].get<double>(), 1.0,
+              c.tolerance)
+      << at.dump();
+  for (const json& conf : sim["configurations"]) {
+    EXPECT_NEAR(conf["accounted_share"].get<double>(), 1.0, 1e-9) << conf.dump();
+    EXPECT_EQ(conf["shots"], run["stats"]["shooting_iterations"]) << conf.dump();
+  }
+  if (c.threads == 1 && std::string(c.name).rfind("transfer", 0) == 0) {
+    // On one processor every task-manager section happens as traced: the same count.
+    int64_t traced = -1;
+    for (const json& l : run["locks"])
+      if (l["class"] == "task_manager") traced = l["acquisitions"];
+    EXPECT_EQ(sim["configurations"][0]["locks"]["task_manager"]["acquisitions"].get<int64_t>(), traced);
+    EXPECT_EQ(sim["configurations"][0]["transfers"], run["stats"]["transfers"]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, SimulateReal,
+    ::testing::Values(RealCase{"transfer_optimized_1", "--variant transfer", 1, 0.02},
+                      RealCase{"transfer_naive_1", "--variant transfer --queue naive", 1, 0.02},
+                      RealCase{"transfer_no_lures_1", "--variant transfer --lures off", 1, 0.02},
+                      RealCase{"emitter_1", "--variant emitter", 1, 0.02},
+                      RealCase{"element_1", "--variant element", 1, 0.02},
+                      RealCase{"transfer_2", "--variant transfer", 2, 0.15},
+                      RealCase{"emitter_2", "--variant emitter", 2, 0.15}),
+    [](const ::testing::TestParamInfo<RealCase>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace hrad
