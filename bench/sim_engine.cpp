@@ -63,7 +63,7 @@ void SimEngine::Arrive(int proc, int barrier) {
 }
 
 void SimEngine::NotifyAll(int proc, int condition) {
-  if (condition >= static_cast<int>(conditions_.size())) return;
+  if (condition >= static_cast<int>(conditions_.size()) || conditions_[condition].empty()) return;
   const uint64_t at = procs_[proc].now + machine_.handoff_cycles;
   for (int q : conditions_[condition]) {
     Proc& w = procs_[q];
@@ -74,6 +74,16 @@ void SimEngine::NotifyAll(int proc, int condition) {
     Ready(q);
   }
   conditions_[condition].clear();
+  // The notifier's futex wake: the task manager's wake cost, as a step of its own.
+  const int tm = static_cast<int>(LockClass::kTaskManager);
+  if (machine_.wake_cycles[tm] > 0) {
+    counts_.wake[tm] += machine_.wake_cycles[tm];
+    Item i;
+    i.step = Step::kOp;
+    i.op.kind = SimOpKind::kCompute, i.op.cycles = machine_.wake_cycles[tm];
+    i.op.mark = 1;  // counted as wake, not compute
+    Add(proc, i);
+  }
 }
 
 SimEngine::Mutex& SimEngine::MutexFor(uint32_t id, uint8_t c) {
@@ -84,8 +94,9 @@ SimEngine::Mutex& SimEngine::MutexFor(uint32_t id, uint8_t c) {
 }
 
 uint64_t SimEngine::Migration(Mutex& m, int proc, uint8_t c) {
-  const uint64_t cost = m.last >= 0 && m.last != proc && c < kLockClasses
-                            ? machine_.migration_cycles[c] : 0;
+  if (c >= kLockClasses) return 0;
+  const uint64_t cost = (m.last >= 0 && m.last != proc ? machine_.migration_cycles[c] : 0) +
+                        (procs() > 1 ? machine_.shared_cycles[c] : 0);
   m.last = proc;
   counts_.migration[c] += cost;
   return cost;
@@ -102,7 +113,8 @@ int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive) {
     return cost > 0 ? 2 : 1;
   }
   if (m.owner == proc) throw std::logic_error("simulate: a processor re-acquires its own lock");
-  if (receive && lures_ && op.lock_class == static_cast<uint8_t>(LockClass::kReceiver)) {
+  // The receive protocol's try_lock (traced as one) failed: a lure, no wait.
+  if (receive && lures_ && op.mark == 1 && op.lock_class == static_cast<uint8_t>(LockClass::kReceiver)) {
     p.lured.push_back(op.mutex);  // the receive protocol's try_lock failed: a lure
     ++counts_.lures;
     return 1;
@@ -115,19 +127,19 @@ int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive) {
   return 0;
 }
 
-void SimEngine::DoRelease(int proc, const SimOp& op) {
+uint64_t SimEngine::DoRelease(int proc, const SimOp& op) {
   Proc& p = procs_[proc];
   if (op.lock_class == static_cast<uint8_t>(LockClass::kReceiver)) {
     const auto it = std::find(p.lured.begin(), p.lured.end(), op.mutex);
     if (it != p.lured.end()) {
       p.lured.erase(it);
-      return;
+      return 0;
     }
   }
   Mutex& m = MutexFor(op.mutex, op.lock_class);
   if (m.owner != proc) throw std::logic_error("simulate: a release of a lock not held");
   m.owner = -1;
-  if (m.waiters.empty()) return;
+  if (m.waiters.empty()) return 0;
   const int q = m.waiters.front();
   m.waiters.pop_front();
   m.owner = q;
@@ -137,6 +149,10 @@ void SimEngine::DoRelease(int proc, const SimOp& op) {
   counts_.lock_wait[op.lock_class] += at - w.since;
   w.now = at + Migration(m, q, op.lock_class);
   Ready(q);
+  const uint64_t wake = op.lock_class < kLockClasses ? machine_.wake_cycles[op.lock_class] : 0;
+  counts_.wake[op.lock_class] += wake;
+  p.now += wake;
+  return wake;
 }
 
 void SimEngine::Advance(int proc, SimProtocol& protocol) {
@@ -155,7 +171,7 @@ void SimEngine::Advance(int proc, SimProtocol& protocol) {
           switch (op.kind) {
             case SimOpKind::kCompute:
               p.now += op.cycles;
-              counts_.compute += op.cycles;
+              if (op.mark == 0) counts_.compute += op.cycles;  // mark 1: a notify's wake
               stop = op.cycles > 0;
               break;
             case SimOpKind::kAcquire: {
@@ -168,7 +184,7 @@ void SimEngine::Advance(int proc, SimProtocol& protocol) {
               break;
             }
             case SimOpKind::kRelease:
-              DoRelease(proc, op);
+              stop = DoRelease(proc, op) > 0;  // its clock moved: back in time order
               break;
             case SimOpKind::kMark:
               break;

@@ -6,7 +6,9 @@
 // in one bucket: compute, lock wait by class, idle (waiting for a task or at a barrier
 // inside the run), or the final barrier, so the buckets add up to P x the simulated time.
 // With a calibration, a critical section whose mutex was last held by another processor
-// starts later by its class's migration cycles (a bucket of its own).
+// starts later by its class's migration cycles, and a release (or notify) that wakes a
+// waiter costs the releaser its class's wake cycles (task manager's for a notify); each a
+// bucket of its own.
 #pragma once
 
 #include <array>
@@ -23,7 +25,10 @@ namespace hrad {
 struct SimCounts {
   uint64_t compute = 0, idle = 0, final_barrier = 0;
   std::array<uint64_t, kLockClasses> lock_wait{}, acquisitions{}, contended{};
-  std::array<uint64_t, kLockClasses> migration{};  // cache-line migration, by lock class
+  // Sharing: cache-line migration (the last holder another processor) and the sections'
+  // slow-down on a shared machine (P > 1), by lock class.
+  std::array<uint64_t, kLockClasses> migration{};
+  std::array<uint64_t, kLockClasses> wake{};       // releases that woke a waiter, by class
   int64_t lures = 0;  // receiver sections run into a lure because the lock was taken
 };
 
@@ -31,6 +36,8 @@ struct SimCounts {
 struct SimMachine {
   uint64_t handoff_cycles = 0;
   std::array<uint64_t, kLockClasses> migration_cycles{};
+  std::array<uint64_t, kLockClasses> wake_cycles{};
+  std::array<uint64_t, kLockClasses> shared_cycles{};  // every section, when P > 1
 };
 
 class SimEngine;
@@ -97,7 +104,8 @@ class SimEngine {
   // 0: blocked; 1: acquired; 2: acquired, later by a migration (the clock moved)
   int DoAcquire(int proc, const SimOp& op, bool receive);
   uint64_t Migration(Mutex& m, int proc, uint8_t c);
-  void DoRelease(int proc, const SimOp& op);
+  // The cycles the release cost the releaser (waking a waiter).
+  uint64_t DoRelease(int proc, const SimOp& op);
   Mutex& MutexFor(uint32_t id, uint8_t c);
   void Ready(int proc) { ready_.push({procs_[proc].now, proc}); }
 

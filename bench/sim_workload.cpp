@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 #include "solver/sync.h"
 
@@ -63,10 +64,43 @@ class OwnClock {
   std::vector<uint64_t> before_;
 };
 
+// Mutexes renumbered densely (class, traced number) -> 1, 2, …: a corrupt number cannot make
+// the simulator's tables huge.
+class MutexNumbers {
+ public:
+  uint32_t operator()(uint8_t c, uint32_t a) {
+    const auto [it, added] = ids_.try_emplace((uint64_t{c} << 32) | a, static_cast<uint32_t>(ids_.size() + 1));
+    return it->second;
+  }
+
+ private:
+  std::unordered_map<uint64_t, uint32_t> ids_;
+};
+
+// Refuses an event no recorder writes: an unknown kind or lock class, times out of order, a
+// surface number past the scene's.
+void Check(const TraceEvent& e, size_t index, int patches) {
+  const auto bad = [&](const std::string& what) {
+    throw Bad("event " + std::to_string(index) + ": " + what);
+  };
+  if (e.kind < TraceKind::kPhase || e.kind > TraceKind::kBarrier)
+    bad("unknown kind " + std::to_string(static_cast<int>(e.kind)));
+  if (!(e.start <= e.mid && e.mid <= e.end)) bad("start, mid, end out of order");
+  if (e.kind == TraceKind::kLock && e.code >= kLockClasses)
+    bad("lock class " + std::to_string(e.code) + " (there are " + std::to_string(kLockClasses) + ")");
+  if (e.kind == TraceKind::kPhase && e.code >= kPhases) bad("phase " + std::to_string(e.code));
+  const bool patch_a = e.kind == TraceKind::kTransfer || e.kind == TraceKind::kShot || e.kind == TraceKind::kLure;
+  const bool patch_b = e.kind == TraceKind::kTransfer || e.kind == TraceKind::kLure;
+  if ((patch_a && e.a >= static_cast<uint32_t>(patches)) || (patch_b && e.b >= static_cast<uint32_t>(patches)))
+    bad("surface " + std::to_string(std::max(e.a, e.b)) + " in a scene of " + std::to_string(patches));
+}
+
 template <class Emit>
-Span MakeTimeline(const TraceEvent* ev, size_t n, Emit&& emit) {
+Span MakeTimeline(const TraceEvent* ev, size_t n, size_t first_index, int patches,
+                  MutexNumbers& number, Emit&& emit) {
   Span line;
   if (n == 0) return line;
+  for (size_t i = 0; i < n; ++i) Check(ev[i], first_index + i, patches);
   const OwnClock own(ev, n);
   // Points (an event's start or end): releases before marks before acquisitions at one
   // instant. 16 bytes each: a trace can hold tens of millions of events.
@@ -74,7 +108,8 @@ Span MakeTimeline(const TraceEvent* ev, size_t n, Emit&& emit) {
     uint64_t t;
     uint32_t event;
     uint8_t order;  // 0 a release, 1 a mark, 2 an acquisition
-    uint8_t end;    // the event's end (a release, or the end of a phase or transfer)
+    uint8_t end;    // the event's end (a release, or the end of a phase or transfer); 2 a
+                    // lock held for no cycle: acquired and released at once
   };
   std::vector<Point> points;
   points.reserve(2 * n);
@@ -86,6 +121,10 @@ Span MakeTimeline(const TraceEvent* ev, size_t n, Emit&& emit) {
     line.last = std::max(line.last, e.end);
     switch (e.kind) {
       case TraceKind::kLock:
+        if (e.mid == e.end) {
+          points.push_back({e.mid, k, 0, 2});
+          break;
+        }
         points.push_back({e.mid, k, 2, 0});
         points.push_back({e.end, k, 0, 1});
         break;
@@ -116,9 +155,14 @@ Span MakeTimeline(const TraceEvent* ev, size_t n, Emit&& emit) {
     const TraceEvent& e = ev[p.event];
     SimOp op;
     if (e.kind == TraceKind::kLock) {
-      op.kind = p.end ? SimOpKind::kRelease : SimOpKind::kAcquire;
       op.lock_class = e.code;
-      op.mutex = e.a;
+      op.mutex = number(e.code, e.a);
+      op.mark = e.reserved & 1;  // on an acquisition: taken by try_lock
+      op.kind = p.end == 1 ? SimOpKind::kRelease : SimOpKind::kAcquire;
+      if (p.end == 2) {
+        emit(op);
+        op.kind = SimOpKind::kRelease;
+      }
     } else {
       op.kind = SimOpKind::kMark;
       op.mark = static_cast<uint8_t>(e.kind);
@@ -141,6 +185,10 @@ struct Piece {
   SimOps ops;  // without the section's own acquire and release
   int shot_begin = -1;  // the emitter selected in it (a shot mark, code 0)
   uint64_t shot_at = 0;
+  // Every selection in it, (emitter, raw TSC, index in ops): without lures one section can
+  // select again when the first shot's transfers may not be taken yet.
+  std::vector<std::tuple<int, uint64_t, size_t>> shots;
+  bool nested = false;  // a lock taken inside (a section's merge of pending lures)
   int finish = -1;      // the emitter finished in it (code 1)
   uint64_t finish_at = 0;
   int transfer_emitter = -1, transfer_receiver = -1;  // its first whole transfer
@@ -168,7 +216,9 @@ class PieceCutter {
       }
     }
     Piece& p = pieces_.back();
+    if (op.kind == SimOpKind::kAcquire) p.nested = true;
     if (IsMark(op, TraceKind::kShot)) {
+      if (op.code == 0) p.shots.push_back({static_cast<int>(op.mutex), op.cycles, p.ops.size()});
       if (op.code == 0 && p.shot_begin < 0) p.shot_begin = static_cast<int>(op.mutex), p.shot_at = op.cycles;
       if (op.code == 1 && p.finish < 0) p.finish = static_cast<int>(op.mutex), p.finish_at = op.cycles;
     } else if (IsMark(op, TraceKind::kTransfer) && op.code == 0 && p.transfer_emitter < 0) {
@@ -226,7 +276,8 @@ void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
   ShotIndex index;
   for (const std::vector<Piece>& list : pieces)
     for (const Piece& p : list)
-      if (p.section && p.shot_begin >= 0) index.Add(p.shot_begin, p.shot_at);
+      if (p.section)
+        for (const auto& [emitter, at, unused] : p.shots) index.Add(emitter, at);
   index.Done();
   w.shots.resize(index.size());
   for (size_t i = 0; i < index.size(); ++i) w.shots[i].emitter = index.emitter(i);
@@ -239,8 +290,15 @@ void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
       Piece& p = list[i];
       if (p.section) {
         if (p.shot_begin >= 0) {
-          const int s = index.Find(p.shot_begin, p.shot_at);
-          SimShot& shot = w.shots[s];
+          // Each selection's share of the section: from its mark to the next one's.
+          for (size_t k = 0; k + 1 < p.shots.size(); ++k) {
+            const auto& [emitter, at, from] = p.shots[k];
+            const size_t begin = k == 0 ? 0 : from, end = std::get<2>(p.shots[k + 1]);
+            w.shots[index.Find(emitter, at)].select.assign(p.ops.begin() + begin, p.ops.begin() + end);
+          }
+          const auto& [emitter, at, from] = p.shots.back();
+          SimShot& shot = w.shots[index.Find(emitter, at)];
+          if (p.shots.size() > 1) p.ops.erase(p.ops.begin(), p.ops.begin() + from);
           shot.select = std::move(p.ops);
           // What follows the selection: the whole shot (emitter level), or the receivers
           // found outside the lock (transfer level with lures; without, they are inside).
@@ -254,6 +312,9 @@ void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
               ++i;
             }
           }
+        } else if (p.nested) {
+          // Merging pending lures with the run otherwise idle: serial work.
+          w.serial_cycles += ComputeCycles(p.ops);
         } else {
           plain += ComputeCycles(p.ops), ++plain_count;
         }
@@ -362,7 +423,7 @@ int64_t DropSortedList(SimOps& ops) {
 // to the waiter's acquisition, on each mutex; and per class the mean own-clock hold after
 // the same worker's and after another's.
 struct LockHold {
-  uint64_t mid, hold;
+  uint64_t start, mid, end, hold, after;  // after: the releaser's own-clock gap to its next step
   uint32_t mutex;
   uint16_t worker;
   uint8_t lock_class;
@@ -373,10 +434,21 @@ void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
   std::sort(holds.begin(), holds.end(), [](const LockHold& x, const LockHold& y) {
     return std::tie(x.lock_class, x.mutex, x.mid) < std::tie(y.lock_class, y.mutex, y.mid);
   });
-  std::array<double, kLockClasses> same{}, other{};
-  for (size_t i = 1; i < holds.size(); ++i) {
-    const LockHold &h = holds[i], &prev = holds[i - 1];
-    if (h.lock_class != prev.lock_class || h.mutex != prev.mutex || h.lock_class >= kLockClasses) continue;
+  std::array<double, kLockClasses> same{}, other{}, woke{}, quiet{};
+  std::array<int64_t, kLockClasses> woke_n{}, quiet_n{};
+  for (size_t i = 0; i < holds.size(); ++i) {
+    const LockHold& h = holds[i];
+    if (h.lock_class >= kLockClasses) continue;
+    const bool next_same_mutex = i + 1 < holds.size() && holds[i + 1].lock_class == h.lock_class &&
+                                 holds[i + 1].mutex == h.mutex;
+    // Did this release wake a waiter (the next holder asked before it)?
+    if (next_same_mutex && holds[i + 1].worker != h.worker && holds[i + 1].start < h.end)
+      woke[h.lock_class] += static_cast<double>(h.after), ++woke_n[h.lock_class];
+    else
+      quiet[h.lock_class] += static_cast<double>(h.after), ++quiet_n[h.lock_class];
+    if (i == 0) continue;
+    const LockHold& prev = holds[i - 1];
+    if (h.lock_class != prev.lock_class || h.mutex != prev.mutex) continue;
     if (h.worker == prev.worker)
       same[h.lock_class] += static_cast<double>(h.hold), ++c.same_count[h.lock_class];
     else
@@ -387,6 +459,11 @@ void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
     c.other_hold[k] = c.other_count[k] > 0 ? other[k] / c.other_count[k] : 0;
     if (c.same_count[k] >= 20 && c.other_count[k] >= 20 && c.other_hold[k] > c.same_hold[k])
       c.migration_cycles[k] = static_cast<uint64_t>(c.other_hold[k] - c.same_hold[k]);
+    c.woke_count[k] = woke_n[k];
+    c.after_wake[k] = woke_n[k] > 0 ? woke[k] / woke_n[k] : 0;
+    c.after_quiet[k] = quiet_n[k] > 0 ? quiet[k] / quiet_n[k] : 0;
+    if (woke_n[k] >= 20 && quiet_n[k] >= 20 && c.after_wake[k] > c.after_quiet[k])
+      c.wake_cycles[k] = static_cast<uint64_t>(c.after_wake[k] - c.after_quiet[k]);
   }
   // Handoffs: a contended acquisition right after the previous holder's release.
   std::map<std::pair<uint8_t, uint32_t>, std::vector<const TraceEvent*>> by_mutex;
@@ -410,21 +487,38 @@ std::vector<uint64_t> EventsPerWorker(const Trace& trace) {
   const std::vector<uint64_t> per_worker =
       trace.header.value("events_per_worker", std::vector<uint64_t>{});
   uint64_t total = 0;
-  for (uint64_t k : per_worker) total += k;
+  for (uint64_t k : per_worker) {
+    if (k > trace.events.size() - total) throw Bad("events per worker add up to more than the events");
+    total += k;
+  }
   if (total != trace.events.size()) throw Bad("events per worker do not add up to the events");
+  if (per_worker.empty() || per_worker.size() > 4096)
+    throw Bad(std::to_string(per_worker.size()) + " workers (1 to 4096)");
   return per_worker;
 }
 
-// Every lock event's own-clock hold (its nested waits taken out), worker by worker.
+// Every lock event's own-clock hold (its nested waits taken out) and the gap after its
+// release to the worker's next recorded step, worker by worker.
 std::vector<LockHold> Holds(const Trace& trace) {
   std::vector<LockHold> holds;
   size_t at = 0;
   for (uint64_t k : EventsPerWorker(trace)) {
     const TraceEvent* ev = trace.events.data() + at;
     const OwnClock own(ev, k);
-    for (size_t i = 0; i < k; ++i)
-      if (ev[i].kind == TraceKind::kLock)
-        holds.push_back({ev[i].mid, own(ev[i].end) - own(ev[i].mid), ev[i].a, ev[i].worker, ev[i].code});
+    std::vector<uint64_t> steps;  // every boundary of every event, raw
+    steps.reserve(2 * k);
+    for (size_t i = 0; i < k; ++i) {
+      steps.push_back(ev[i].start);
+      if (ev[i].end != ev[i].start) steps.push_back(ev[i].end);
+    }
+    std::sort(steps.begin(), steps.end());
+    for (size_t i = 0; i < k; ++i) {
+      const TraceEvent& e = ev[i];
+      if (e.kind != TraceKind::kLock) continue;
+      const auto next = std::upper_bound(steps.begin(), steps.end(), e.end);
+      const uint64_t after = next == steps.end() ? 0 : own(*next) - own(e.end);
+      holds.push_back({e.start, e.mid, e.end, own(e.end) - own(e.mid), after, e.a, e.worker, e.code});
+    }
     at += k;
   }
   return holds;
@@ -445,6 +539,14 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
     return std::nullopt;
   }
   return c;
+}
+
+void CalibrateFor(const SimWorkload& w, SimCalibration& c) {
+  c.shared_cycles = {};
+  if (w.traced_threads != 1) return;  // its costs already are those of a shared machine
+  for (int k = 0; k < kLockClasses; ++k)
+    if (w.acquisitions[k] >= 20 && c.same_count[k] >= 20 && c.same_hold[k] > w.mean_hold[k])
+      c.shared_cycles[k] = static_cast<uint64_t>(c.same_hold[k] - w.mean_hold[k]);
 }
 
 uint64_t ComputeCycles(const SimOps& ops) {
@@ -468,6 +570,8 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     w.scene = h.value("scene", "");
     w.traced_threads = h.value("threads", 1);
     w.patches = h.value("patches", 0);
+    if (w.patches < 1 || w.patches > 100'000'000)
+      throw Bad("the header's patches (" + std::to_string(w.patches) + ") is not a scene's");
     w.cycles_per_second = h.value("cycles_per_second", 0.0);
     w.measured_wall_seconds = h.value("wall_seconds", 0.0);
     w.measured = h.value("accounting", nlohmann::json::object());
@@ -475,6 +579,9 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     w.queue = o.value("queue", "");
     w.lures = o.value("lures", true);
     w.scheduler = o.value("scheduler", "");
+    w.arena = o.value("arena", "");
+    w.traced_queue = w.queue;
+    w.hrad_version = h.value("hrad_version", "");
     if (w.variant != "transfer" && w.variant != "emitter" && w.variant != "element")
       throw Bad("a trace of variant '" + w.variant +
                 "': hrad simulate models transfer, emitter and element");
@@ -494,24 +601,29 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     // Each worker's events are contiguous in the file; each becomes its line and then its
     // pieces, one worker at a time (the lines are several times the trace's size).
     const std::vector<uint64_t> per_worker = EventsPerWorker(trace);
-    if (per_worker.size() > 1) {
-      Measure(Holds(trace), trace.events, w.calibration);
-      w.calibration.from = "the trace itself";
-    } else {
-      w.calibration.from = "none (a 1-thread trace: no handoff or migration measured)";
-    }
+    if (w.traced_threads != static_cast<int>(per_worker.size()))
+      throw Bad("the header says " + std::to_string(w.traced_threads) + " threads and " +
+                std::to_string(per_worker.size()) + " workers");
+    std::array<double, kLockClasses> held{};
+    for (const TraceEvent& e : trace.events)
+      if (e.kind == TraceKind::kLock && e.code < kLockClasses)
+        held[e.code] += static_cast<double>(e.end - e.mid), ++w.acquisitions[e.code];
+    for (int k = 0; k < kLockClasses; ++k)
+      w.mean_hold[k] = w.acquisitions[k] > 0 ? held[k] / w.acquisitions[k] : 0;
     std::vector<std::vector<Piece>> pieces;
     SimOps element_line;
     uint64_t first = ~0ULL, last = 0;
     size_t at = 0;
+    MutexNumbers numbers;
     for (uint64_t k : per_worker) {
       Span span;
       if (w.variant == "element") {
-        span = MakeTimeline(trace.events.data() + at, k,
+        span = MakeTimeline(trace.events.data() + at, k, at, w.patches, numbers,
                             [&](const SimOp& op) { element_line.push_back(op); });
       } else {
         PieceCutter cut;
-        span = MakeTimeline(trace.events.data() + at, k, [&](const SimOp& op) { cut.Add(op); });
+        span = MakeTimeline(trace.events.data() + at, k, at, w.patches, numbers,
+                            [&](const SimOp& op) { cut.Add(op); });
         pieces.push_back(cut.Take());
       }
       at += k;

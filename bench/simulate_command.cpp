@@ -27,7 +27,8 @@ const char* const kLeavesOut[] = {
     "refinement's top into 2P to 4P subtrees of unequal cost), the pool's lock is not "
     "modelled, and culling rays are shared evenly",
     "lock handoff and wake-up: one constant latency (handoff_cycles) for every contended "
-    "acquisition and every notify",
+    "acquisition and every notify, and one constant cost to the releaser per class "
+    "(wake_cycles) for a release that wakes a waiter, measured on the calibration trace",
     "sharing beyond locks: cache-line migration is charged only to critical sections (per "
     "lock class, when the mutex's last holder was another processor, at the cost measured on "
     "the calibration trace's thread count); work outside locks that slows when shared "
@@ -47,10 +48,15 @@ nlohmann::json CalibrationJson(const SimCalibration& c, bool handoff_given) {
     if (c.same_count[k] + c.other_count[k] == 0) continue;
     classes[LockClassName(static_cast<LockClass>(k))] = {
         {"migration_cycles", c.migration_cycles[k]},
+        {"shared_cycles", c.shared_cycles[k]},
         {"hold_after_same_cycles", c.same_hold[k]},
         {"hold_after_other_cycles", c.other_hold[k]},
         {"after_same", c.same_count[k]},
-        {"after_other", c.other_count[k]}};
+        {"after_other", c.other_count[k]},
+        {"wake_cycles", c.wake_cycles[k]},
+        {"gap_after_waking_release_cycles", c.after_wake[k]},
+        {"gap_after_other_release_cycles", c.after_quiet[k]},
+        {"waking_releases", c.woke_count[k]}};
   }
   return {{"from", c.from},
           {"handoff_cycles_measured", c.handoff_cycles},
@@ -115,11 +121,11 @@ int RunSimulateCommand(const SimulateArgs& a) {
   std::optional<SimWorkload> w = ExtractWorkload(*trace, a.queue, &why);
   if (!w) throw std::invalid_argument(a.trace + ": cannot simulate: " + why);
   std::vector<TraceEvent>().swap(trace->events);  // the workload has what it needs
-  const nlohmann::json& h = trace->header;
   Require("--variant", a.variant, w->variant);
-  Require("--scheduler", a.scheduler, h["options"].value("scheduler", ""));
+  Require("--scheduler", a.scheduler, w->scheduler);
   Require("--lures", a.lures, w->lures ? "on" : "off");
-  SimCalibration cal = w->calibration;
+  SimCalibration cal;
+  cal.from = "none: no handoff, migration or wake cost (give --calibrate with a trace on 2+ threads)";
   if (!a.calibrate.empty()) {
     std::optional<Trace> other = ReadTrace(a.calibrate, &why);
     if (!other) throw std::invalid_argument("--calibrate: " + why);
@@ -130,32 +136,53 @@ int RunSimulateCommand(const SimulateArgs& a) {
     if (!c) throw std::invalid_argument("--calibrate " + a.calibrate + ": " + why);
     cal = *c;
     cal.from = a.calibrate;
+    CalibrateFor(*w, cal);
+    if (w->traced_threads > 1) {
+      // Its pieces already cost what sharing made them cost: only the handoff (its waits
+      // were cut out) is added.
+      cal.migration_cycles = {}, cal.wake_cycles = {}, cal.shared_cycles = {};
+      cal.from += " (handoff only: the trace's own costs include sharing)";
+    }
   }
   SimMachine machine;
   machine.handoff_cycles = a.handoff_cycles >= 0 ? static_cast<uint64_t>(a.handoff_cycles)
                                                  : cal.handoff_cycles;
   machine.migration_cycles = cal.migration_cycles;
+  machine.wake_cycles = cal.wake_cycles;
+  machine.shared_cycles = cal.shared_cycles;
   const double hz = w->cycles_per_second;
+  // The engine's checks (a release of a lock not held, a processor never finishing) mean
+  // a trace that breaks its protocol: bad input.
+  const auto simulate = [&](int threads) {
+    try {
+      return Simulate(*w, threads, machine);
+    } catch (const std::logic_error& e) {
+      throw std::invalid_argument(a.trace + ": cannot simulate: the trace does not follow its "
+                                  "variant's protocol (" + e.what() + ")");
+    }
+  };
 
   // One entry per processor count, named as a sweep summary's configurations are.
   nlohmann::json runs = nlohmann::json::array();
   std::optional<SimResult> base;
   for (int t : a.threads) {
     if (!a.quiet) std::fprintf(stderr, "hrad: simulating %d processor%s\n", t, t == 1 ? "" : "s");
-    const SimResult r = Simulate(*w, t, machine);
+    const SimResult r = simulate(t);
     if (t == 1) base = r;
-    uint64_t lock = 0, migration = 0;
+    uint64_t lock = 0, migration = 0, wake = 0;
     for (uint64_t c : r.counts.lock_wait) lock += c;
     for (uint64_t c : r.counts.migration) migration += c;
+    for (uint64_t c : r.counts.wake) wake += c;
     const double complete = t * r.seconds, lock_s = static_cast<double>(lock) / hz;
     const double accounted =
         static_cast<double>(r.counts.compute + r.counts.idle + r.counts.final_barrier + lock +
-                            migration + t * w->serial_cycles) / hz;
+                            migration + wake + t * w->serial_cycles) / hz;
     nlohmann::json locks = nlohmann::json::object();
     for (int c = 0; c < kLockClasses; ++c)
       locks[LockClassName(static_cast<LockClass>(c))] = {
           {"wait_seconds", static_cast<double>(r.counts.lock_wait[c]) / hz},
-          {"migration_seconds", static_cast<double>(r.counts.migration[c]) / hz},
+          {"sharing_seconds", static_cast<double>(r.counts.migration[c]) / hz},
+          {"wake_seconds", static_cast<double>(r.counts.wake[c]) / hz},
           {"acquisitions", r.counts.acquisitions[c]},
           {"contended", r.counts.contended[c]}};
     runs.push_back({{"simulated", true},
@@ -169,7 +196,8 @@ int RunSimulateCommand(const SimulateArgs& a) {
                      {{"complete", complete}, {"lock", lock_s}, {"corrected", complete - lock_s}}},
                     {"locks", locks},
                     {"busy_seconds", static_cast<double>(r.counts.compute) / hz},
-                    {"migration_seconds", static_cast<double>(migration) / hz},
+                    {"sharing_seconds", static_cast<double>(migration) / hz},
+                    {"wake_seconds", static_cast<double>(wake) / hz},
                     {"idle_task_seconds", static_cast<double>(r.counts.idle) / hz},
                     {"idle_barrier_seconds", static_cast<double>(r.counts.final_barrier) / hz},
                     {"serial_seconds", static_cast<double>(w->serial_cycles) / hz},
@@ -179,7 +207,7 @@ int RunSimulateCommand(const SimulateArgs& a) {
                     {"lures_taken", r.counts.lures},
                     {"split_transfers", r.splits}});
   }
-  if (!base) base = Simulate(*w, 1, machine);  // speed-ups are against 1 simulated processor
+  if (!base) base = simulate(1);  // speed-ups are against 1 simulated processor
   for (nlohmann::json& j : runs) {
     const double sec = j["wall_seconds"]["median"].get<double>();
     const int t = j["threads"].get<int>();
@@ -191,7 +219,7 @@ int RunSimulateCommand(const SimulateArgs& a) {
                            {"measured", true},
                            {"seconds", w->measured_wall_seconds},
                            {"accounting", w->measured}};
-  const SimResult same = Simulate(*w, w->traced_threads, machine);
+  const SimResult same = simulate(w->traced_threads);
   nlohmann::json check = {{"simulated_seconds", same.seconds},
                           {"measured_seconds", w->measured_wall_seconds},
                           {"time_error", w->measured_wall_seconds > 0
@@ -209,11 +237,11 @@ int RunSimulateCommand(const SimulateArgs& a) {
         {"scene", w->scene},
         {"variant", w->variant},
         {"threads", w->traced_threads},
-        {"queue", h["options"].value("queue", "")},
+        {"queue", w->traced_queue},
         {"lures", w->lures},
-        {"scheduler", h["options"].value("scheduler", "")},
-        {"arena", h["options"].value("arena", "")},
-        {"hrad_version", h.value("hrad_version", "")}}},
+        {"scheduler", w->scheduler},
+        {"arena", w->arena},
+        {"hrad_version", w->hrad_version}}},
       {"variant", w->variant},
       {"queue", w->queue},
       {"model",

@@ -50,7 +50,7 @@ std::string EncodeTrace(const std::vector<std::unique_ptr<TraceBuffer>>& buffers
       {"phase", "[start, end) in phase `code` (phases[code]); waits inside it included"},
       {"lock",
        "requested at start, acquired at mid, released at end; code: lock_classes[code]; "
-       "a: the mutex, numbered in the order first traced"},
+       "a: the mutex, numbered in the order first traced; reserved: 1 if taken by try_lock"},
       {"idle",
        "waiting for a task, [start, end); a lock's re-acquisition inside it is its own "
        "lock event"},

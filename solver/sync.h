@@ -204,11 +204,13 @@ class InstrumentedMutex {
       acquired_at_ = ReadCycles();
       requested_at_ = t0;
     }
+    tried_ = false;
   }
   bool try_lock() {
     if (!mutex_.try_lock()) return false;
     if (WorkerCounters* w = CurrentWorkerCounters()) ++w->locks[Index()].acquisitions;
     acquired_at_ = requested_at_ = ReadCycles();
+    tried_ = true;
     return true;
   }
   void unlock() {
@@ -226,8 +228,9 @@ class InstrumentedMutex {
     // Traced: the holder numbers the mutex the first time; the event is written after the
     // release, so that recording it does not lengthen the critical section.
     if (trace_id_ == 0) trace_id_ = trace::NextObject();
-    const TraceEvent e = MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(class_),
-                                        requested_at_, acquired_at_, now, trace_id_);
+    TraceEvent e = MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(class_),
+                                  requested_at_, acquired_at_, now, trace_id_);
+    e.reserved = tried_ ? 1 : 0;
     mutex_.unlock();
     w->trace->Add(e);
   }
@@ -239,6 +242,7 @@ class InstrumentedMutex {
   LockClass class_;
   uint64_t acquired_at_ = 0, requested_at_ = 0;  // written only by the holder
   uint32_t trace_id_ = 0;                         // 0 until traced; written by the holder
+  bool tried_ = false;                            // taken by try_lock; written by the holder
 };
 
 // Waits on a condition variable for work, as idle time: the wait alone, less the wait to

@@ -16,7 +16,8 @@ enum class TraceKind : uint8_t {
                   // Not recorded: transfer (the transfer events cover it) and scheduling
                   // (what is left of the worker's clock)
   kLock = 2,      // requested at start, acquired at mid, released at end; `code` its
-                  // LockClass, `a` the mutex (numbered in the order first traced)
+                  // LockClass, `a` the mutex (numbered in the order first traced);
+                  // `reserved` 1 when taken by a try_lock
   kIdle = 3,      // waiting for a task, [start, end)
   kTransfer = 4,  // emitter patch `a` into receiver patch `b`, [start, end); `code` 0 a
                   // whole transfer, 1 a split transfer's top, 2 one of its element pairs

@@ -141,6 +141,7 @@ void ExpectAddsUp(const SimWorkload& w, const SimResult& r) {
   uint64_t lock = 0;
   for (uint64_t c : r.counts.lock_wait) lock += c;
   for (uint64_t c : r.counts.migration) lock += c;
+  for (uint64_t c : r.counts.wake) lock += c;
   const uint64_t parallel = r.cycles - w.serial_cycles;
   EXPECT_EQ(r.counts.compute + r.counts.idle + r.counts.final_barrier + lock,
             static_cast<uint64_t>(r.threads) * parallel)
@@ -367,6 +368,26 @@ TEST(SimulateCli, RoundTripAndBadTraces) {
   broken.header["events"] = broken.events.size();
   broken.header["events_per_worker"] = {broken.events.size()};
   WriteTraceFile(broken, dir / "broken.trace");
+  // Events no recorder writes: each refused with what is wrong, none read out of bounds.
+  const auto corrupt = [&](const std::string& name, auto&& change, const std::string& says) {
+    Trace c = t;
+    change(c);
+    WriteTraceFile(c, dir / (name + ".trace"));
+    refused((dir / (name + ".trace")).string(), says);
+  };
+  corrupt("class", [](Trace& c) { c.events[1].code = 200; }, "lock class 200");
+  corrupt("surface", [](Trace& c) { c.events[0].a = 4'000'000'000u; }, "surface 4000000000");
+  corrupt("times", [](Trace& c) { c.events[1].mid = c.events[1].end + 1; }, "out of order");
+  corrupt("kind", [](Trace& c) { c.events[2].kind = static_cast<TraceKind>(99); }, "unknown kind");
+  corrupt("threads", [](Trace& c) { c.header["threads"] = 3; }, "3 threads and 1 workers");
+  corrupt("workers", [](Trace& c) { c.header["events_per_worker"] = {~0ULL, 5}; }, "more than the events");
+  corrupt("patches", [](Trace& c) { c.header["patches"] = -1; }, "not a scene's");
+  // A huge mutex number is only a name: renumbered, it simulates.
+  Trace huge = t;
+  for (TraceEvent& e : huge.events)
+    if (e.kind == TraceKind::kLock) e.a = 0xffffffffu;
+  WriteTraceFile(huge, dir / "huge.trace");
+  EXPECT_EQ(Hrad("simulate " + (dir / "huge.trace").string() + " --json " + (dir / "h.json").string() + " -q").status, 0);
   const CommandRun b = Hrad("simulate " + (dir / "broken.trace").string() + " --json " +
                             (dir / "bad.json").string() + " -q");
   EXPECT_EQ(b.status, 2) << b.output;
