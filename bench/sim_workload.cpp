@@ -479,8 +479,16 @@ void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
   c.handoffs = static_cast<int64_t>(gaps.size());
   // Too few to be a latency rather than an accident of two events.
   if (gaps.size() < 20) return;
+  // The mean, since what a model of the waits must get right is their sum; gaps past 1 ms
+  // (the waiter's vCPU preempted) left out, and counted.
+  double sum = 0;
+  int64_t kept = 0;
+  for (uint64_t g : gaps)
+    if (g < 1'000'000) sum += static_cast<double>(g), ++kept;
+  c.handoff_outliers = c.handoffs - kept;
+  c.handoff_cycles = kept > 0 ? static_cast<uint64_t>(sum / kept) : 0;
   std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-  c.handoff_cycles = gaps[gaps.size() / 2];
+  c.handoff_median_cycles = gaps[gaps.size() / 2];
 }
 
 std::vector<uint64_t> EventsPerWorker(const Trace& trace) {
@@ -534,6 +542,8 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
     if (per_worker.size() < 2)
       throw Bad("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
     Measure(Holds(trace), trace.events, c);
+    c.scene = trace.header.value("scene", "");
+    c.patches = trace.header.value("patches", 0);
   } catch (const std::exception& e) {
     *why = e.what();
     return std::nullopt;
@@ -544,6 +554,8 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
 void CalibrateFor(const SimWorkload& w, SimCalibration& c) {
   c.shared_cycles = {};
   if (w.traced_threads != 1) return;  // its costs already are those of a shared machine
+  // A section's slow-down is its own scene's: another scene's sections are other work.
+  if (c.scene != w.scene || c.patches != w.patches) return;
   for (int k = 0; k < kLockClasses; ++k)
     if (w.acquisitions[k] >= 20 && c.same_count[k] >= 20 && c.same_hold[k] > w.mean_hold[k])
       c.shared_cycles[k] = static_cast<uint64_t>(c.same_hold[k] - w.mean_hold[k]);

@@ -66,15 +66,18 @@ struct SimShot {
 // minus after one nobody waited for. A 1-thread trace has none of them.
 struct SimCalibration {
   std::string from;  // the trace measured, or why none
-  uint64_t handoff_cycles = 0;  // the median (0 with fewer than 20)
-  int64_t handoffs = 0;
+  std::string scene;  // the calibration trace's scene and surfaces
+  int patches = 0;
+  uint64_t handoff_cycles = 0;  // the mean, gaps past 1 ms left out (0 with fewer than 20)
+  uint64_t handoff_median_cycles = 0;
+  int64_t handoffs = 0, handoff_outliers = 0;
   std::array<uint64_t, kLockClasses> migration_cycles{};  // 0 with fewer than 20 of either
   std::array<double, kLockClasses> same_hold{}, other_hold{};
   std::array<int64_t, kLockClasses> same_count{}, other_count{};
   std::array<uint64_t, kLockClasses> wake_cycles{};  // 0 with fewer than 20 of either
-  // Set against a 1-thread workload (CalibrateFor): every critical section of the class
-  // costs this much more when the machine is shared at all, the mean hold after the same
-  // worker's on the calibration trace less the workload's own mean hold.
+  // Set against a 1-thread workload of the same scene (CalibrateFor): every critical section
+  // of the class costs this much more when the machine is shared at all, the mean hold after
+  // the same worker's on the calibration trace less the workload's own mean hold.
   std::array<uint64_t, kLockClasses> shared_cycles{};
   std::array<double, kLockClasses> after_wake{}, after_quiet{};
   std::array<int64_t, kLockClasses> woke_count{};

@@ -59,7 +59,10 @@ nlohmann::json CalibrationJson(const SimCalibration& c, bool handoff_given) {
         {"waking_releases", c.woke_count[k]}};
   }
   return {{"from", c.from},
+          {"scene", c.scene},
           {"handoff_cycles_measured", c.handoff_cycles},
+          {"handoff_median_cycles", c.handoff_median_cycles},
+          {"handoffs_past_1ms", c.handoff_outliers},
           {"handoff_given", handoff_given},
           {"contended_handoffs", c.handoffs},
           {"lock_classes", classes}};
