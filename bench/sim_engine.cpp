@@ -102,12 +102,12 @@ uint64_t SimEngine::Migration(Mutex& m, int proc, uint8_t c) {
   return cost;
 }
 
-int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive) {
+int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive, bool retry) {
   Mutex& m = MutexFor(op.mutex, op.lock_class);
   Proc& p = procs_[proc];
   if (m.owner < 0) {
     m.owner = proc;
-    ++counts_.acquisitions[op.lock_class];
+    if (!retry) ++counts_.acquisitions[op.lock_class];
     const uint64_t cost = Migration(m, proc, op.lock_class);
     p.now += cost;
     return cost > 0 ? 2 : 1;
@@ -119,8 +119,7 @@ int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive) {
     ++counts_.lures;
     return 1;
   }
-  ++counts_.acquisitions[op.lock_class];
-  ++counts_.contended[op.lock_class];
+  if (!retry) ++counts_.acquisitions[op.lock_class], ++counts_.contended[op.lock_class];
   m.waiters.push_back(proc);
   p.blocked = true;
   p.since = p.now;
@@ -140,14 +139,21 @@ uint64_t SimEngine::DoRelease(int proc, const SimOp& op) {
   if (m.owner != proc) throw std::logic_error("simulate: a release of a lock not held");
   m.owner = -1;
   if (m.waiters.empty()) return 0;
+  // Free now; the longest waiter tries again once woken (an arrival meanwhile barges in).
   const int q = m.waiters.front();
   m.waiters.pop_front();
-  m.owner = q;
   Proc& w = procs_[q];
   w.blocked = false;
   const uint64_t at = std::max(w.since, p.now + machine_.handoff_cycles);
   counts_.lock_wait[op.lock_class] += at - w.since;
-  w.now = at + Migration(m, q, op.lock_class);
+  w.now = at;
+  Item again;
+  again.step = Step::kOp;
+  again.op = op;
+  again.op.kind = SimOpKind::kAcquire;
+  again.op.mark = 0;  // a blocking acquisition (a failed try_lock never waits)
+  again.retry = true;
+  w.program.push_front(again);
   Ready(q);
   const uint64_t wake = op.lock_class < kLockClasses ? machine_.wake_cycles[op.lock_class] : 0;
   counts_.wake[op.lock_class] += wake;
@@ -175,7 +181,7 @@ void SimEngine::Advance(int proc, SimProtocol& protocol) {
               stop = op.cycles > 0;
               break;
             case SimOpKind::kAcquire: {
-              const int got = DoAcquire(proc, op, receive);
+              const int got = DoAcquire(proc, op, receive, single && it.retry);
               if (got == 0) {
                 if (single || it.cur == it.end) p.program.pop_front();
                 return;  // blocked: resumed by the release that hands it the lock

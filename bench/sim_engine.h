@@ -1,8 +1,9 @@
 // The discrete-event core of `hrad simulate`: P virtual processors, each running a program
 // of pieces (a workload's compute stretches and lock operations) and protocol calls, in
-// global time order. Mutexes are FIFO: a release hands the lock to the longest waiter, who
-// resumes `handoff` cycles later; a condition wakes its waiters `handoff` cycles after the
-// notify; a barrier lets all go when the last arrives. Every cycle of every processor is
+// global time order. Mutexes behave as glibc's: a release frees the lock and wakes the
+// longest waiter, who tries again `handoff` cycles later; whoever asks meanwhile takes the
+// lock first (barging) and the woken one waits again. A condition wakes its waiters
+// `handoff` cycles after the notify; a barrier lets all go when the last arrives. Every cycle of every processor is
 // in one bucket: compute, lock wait by class, idle (waiting for a task or at a barrier
 // inside the run), or the final barrier, so the buckets add up to P x the simulated time.
 // With a calibration, a critical section whose mutex was last held by another processor
@@ -79,6 +80,7 @@ class SimEngine {
   struct Item {
     Step step = Step::kOp;
     bool receive = false;
+    bool retry = false;  // kOp: a woken waiter's acquisition again
     const SimOp* cur = nullptr;
     const SimOp* end = nullptr;
     SimOp op;
@@ -101,8 +103,9 @@ class SimEngine {
   void Add(int proc, Item item);
   // Runs `proc` until it blocks, advances its clock, or ends; false once it ended.
   void Advance(int proc, SimProtocol& protocol);
-  // 0: blocked; 1: acquired; 2: acquired, later by a migration (the clock moved)
-  int DoAcquire(int proc, const SimOp& op, bool receive);
+  // 0: blocked; 1: acquired; 2: acquired, later by a migration (the clock moved). `retry`:
+  // a woken waiter's second try (counted once).
+  int DoAcquire(int proc, const SimOp& op, bool receive, bool retry);
   uint64_t Migration(Mutex& m, int proc, uint8_t c);
   // The cycles the release cost the releaser (waking a waiter).
   uint64_t DoRelease(int proc, const SimOp& op);
