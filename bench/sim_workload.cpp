@@ -505,28 +505,51 @@ std::vector<uint64_t> EventsPerWorker(const Trace& trace) {
   return per_worker;
 }
 
-// Every lock event's own-clock hold (its nested waits taken out) and the gap after its
-// release to the worker's next recorded step, worker by worker.
+// Each lock event of one worker's `n` with its exclusive hold and the gap after its release
+// to the worker's next recorded step, both on the worker's own clock (its waits cut out).
+// Exclusive: less the sections nested in it, each with the gap after its release (a
+// receiver's section holds the sorted list's, whose slow-down and futex wake are the
+// list's, counted there).
+template <class Visit>
+void ExclusiveHolds(const TraceEvent* ev, size_t n, Visit&& visit) {
+  const OwnClock own(ev, n);
+  std::vector<uint64_t> steps;  // every boundary of every event, raw
+  steps.reserve(2 * n);
+  std::vector<uint32_t> locks;
+  for (size_t i = 0; i < n; ++i) {
+    steps.push_back(ev[i].start);
+    if (ev[i].end != ev[i].start) steps.push_back(ev[i].end);
+    if (ev[i].kind == TraceKind::kLock) locks.push_back(static_cast<uint32_t>(i));
+  }
+  std::sort(steps.begin(), steps.end());
+  std::sort(locks.begin(), locks.end(), [&](uint32_t x, uint32_t y) {
+    return ev[x].mid != ev[y].mid ? ev[x].mid < ev[y].mid : ev[x].end > ev[y].end;
+  });
+  std::vector<uint64_t> hold(locks.size()), after(locks.size());
+  std::vector<size_t> open;  // the sections containing the current one, innermost last
+  for (size_t j = 0; j < locks.size(); ++j) {
+    const TraceEvent& e = ev[locks[j]];
+    hold[j] = own(e.end) - own(e.mid);
+    const auto next = std::upper_bound(steps.begin(), steps.end(), e.end);
+    after[j] = next == steps.end() ? 0 : own(*next) - own(e.end);
+    while (!open.empty() && ev[locks[open.back()]].end <= e.mid) open.pop_back();
+    if (!open.empty() && e.end <= ev[locks[open.back()]].end) {
+      uint64_t& parent = hold[open.back()];
+      parent -= std::min(parent, hold[j] + after[j]);
+    }
+    open.push_back(j);
+  }
+  for (size_t j = 0; j < locks.size(); ++j) visit(ev[locks[j]], hold[j], after[j]);
+}
+
+// Every lock event's exclusive hold and the gap after it, worker by worker.
 std::vector<LockHold> Holds(const Trace& trace) {
   std::vector<LockHold> holds;
   size_t at = 0;
   for (uint64_t k : EventsPerWorker(trace)) {
-    const TraceEvent* ev = trace.events.data() + at;
-    const OwnClock own(ev, k);
-    std::vector<uint64_t> steps;  // every boundary of every event, raw
-    steps.reserve(2 * k);
-    for (size_t i = 0; i < k; ++i) {
-      steps.push_back(ev[i].start);
-      if (ev[i].end != ev[i].start) steps.push_back(ev[i].end);
-    }
-    std::sort(steps.begin(), steps.end());
-    for (size_t i = 0; i < k; ++i) {
-      const TraceEvent& e = ev[i];
-      if (e.kind != TraceKind::kLock) continue;
-      const auto next = std::upper_bound(steps.begin(), steps.end(), e.end);
-      const uint64_t after = next == steps.end() ? 0 : own(*next) - own(e.end);
-      holds.push_back({e.start, e.mid, e.end, own(e.end) - own(e.mid), after, e.a, e.worker, e.code});
-    }
+    ExclusiveHolds(trace.events.data() + at, k, [&](const TraceEvent& e, uint64_t hold, uint64_t after) {
+      holds.push_back({e.start, e.mid, e.end, hold, after, e.a, e.worker, e.code});
+    });
     at += k;
   }
   return holds;
@@ -616,10 +639,15 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     if (w.traced_threads != static_cast<int>(per_worker.size()))
       throw Bad("the header says " + std::to_string(w.traced_threads) + " threads and " +
                 std::to_string(per_worker.size()) + " workers");
+    // Exclusive holds, as the calibration measures them.
     std::array<double, kLockClasses> held{};
-    for (const TraceEvent& e : trace.events)
-      if (e.kind == TraceKind::kLock && e.code < kLockClasses)
-        held[e.code] += static_cast<double>(e.end - e.mid), ++w.acquisitions[e.code];
+    for (size_t k = 0, at = 0; k < per_worker.size(); at += per_worker[k], ++k) {
+      const TraceEvent* ev = trace.events.data() + at;
+      for (size_t i = 0; i < per_worker[k]; ++i) Check(ev[i], at + i, w.patches);
+      ExclusiveHolds(ev, per_worker[k], [&](const TraceEvent& e, uint64_t hold, uint64_t) {
+        held[e.code] += static_cast<double>(hold), ++w.acquisitions[e.code];
+      });
+    }
     for (int k = 0; k < kLockClasses; ++k)
       w.mean_hold[k] = w.acquisitions[k] > 0 ? held[k] / w.acquisitions[k] : 0;
     std::vector<std::vector<Piece>> pieces;

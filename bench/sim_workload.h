@@ -61,7 +61,8 @@ struct SimShot {
 // the lock handoff (from a release to the waiter holding the lock) and, per lock class, the
 // cache-line migration a critical section pays when the mutex's last holder was another
 // worker (its data were last written on another core): the mean hold, waits excluded, after
-// another worker's minus after its own; and the wake-up a release pays when a waiter is
+// another worker's minus after its own (holds exclusive of the sections nested inside);
+// and the wake-up a release pays when a waiter is
 // queued (a futex wake): the releaser's mean gap to its next step after such a release,
 // minus after one nobody waited for. A 1-thread trace has none of them.
 struct SimCalibration {
@@ -98,7 +99,8 @@ struct SimWorkload {
   std::vector<SimShot> shots;
   nlohmann::json measured;      // the traced run's time account (header "accounting")
   int64_t sorted_list_sections_dropped = 0;  // naive trace simulated as optimized
-  // Per lock class: mean hold (release less acquisition) and acquisitions in the trace.
+  // Per lock class: mean exclusive hold (release less acquisition, less the sections nested
+  // inside, waits cut out) and acquisitions in the trace.
   std::array<double, kLockClasses> mean_hold{};
   std::array<int64_t, kLockClasses> acquisitions{};
 };
