@@ -1,12 +1,15 @@
 #!/usr/bin/python3
 """The simulation's validation table and the simulated Figure 5.1, from scripts/simulate-validate.
 
-    /usr/bin/python3 analysis/simulation.py DIR [--out FIGDIR]   (default FIGDIR: DIR/figures)
+    /usr/bin/python3 analysis/simulation.py DIR [--out FIGDIR] [--table TABLEDIR]
+        (default FIGDIR: DIR/figures; TABLEDIR: DIR)
 
 DIR/<scene>/<variant>-<queue>/<rep>/ holds run-1.json and run-2.json (traced solves,
-measured), sim-1.json (the 1-thread trace simulated at 1, 2, ... processors), sim-2.json (the
-2-thread trace at 2) and, for transfer with the naive list, sim-1-as-optimized.json.
-Writes DIR/validation.json and DIR/validation.md (per scene, variant and queue: measured and
+measured), sim-1.json (the 1-thread trace simulated at 1, 2, ... processors, calibrated on the
+same scene's 2-thread trace), sim-1-cross.json (calibrated on the other scene's),
+sim-1-none.json (no calibration), sim-2.json (the 2-thread trace at 2) and, for transfer with
+the naive list, sim-1-as-optimized.json.
+Writes TABLEDIR/validation.json and TABLEDIR/validation.md (per scene, variant and queue: measured and
 simulated time at 1 and 2 threads and the errors, lock wait per class), and in FIGDIR, PNG
 and SVG, every curve labelled simulated:
   fig5_1a   speed-up against the same variant on 1 thread, 1 to 64 processors: simulated
@@ -29,6 +32,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLOURS = {"transfer": "tab:red", "emitter": "tab:blue", "element": "tab:green"}
+CLASS_COLOURS = {"task_manager": "tab:green", "sorted_list": "tab:orange", "receiver": "tab:blue",
+                 "pending_lures": "tab:purple", "allocator": "tab:brown", "task_deque": "tab:pink",
+                 "emitter_selection": "tab:olive"}
 
 
 def load(path):
@@ -69,6 +75,8 @@ def collect(directory):
             if not (r1 and r2 and s1):
                 continue
             reps.append({"run1": r1, "run2": r2, "sim1": s1, "sim2": s2,
+                         "cross": load(os.path.join(rep, "sim-1-cross.json")),
+                         "none": load(os.path.join(rep, "sim-1-none.json")),
                          "as_optimized": load(os.path.join(rep, "sim-1-as-optimized.json"))})
         if reps:
             cases.append({"scene": scene, "variant": variant, "queue": queue, "reps": reps})
@@ -84,6 +92,8 @@ def validate(cases):
         s1 = median(sim_at(r["sim1"], 1)["wall_seconds"]["median"] for r in reps)
         p2 = median(sim_at(r["sim1"], 2)["wall_seconds"]["median"] for r in reps)
         self2 = median(sim_at(r["sim2"], 2)["wall_seconds"]["median"] for r in reps if r["sim2"])
+        cross2 = median(sim_at(r["cross"], 2)["wall_seconds"]["median"] for r in reps if r["cross"])
+        none2 = median(sim_at(r["none"], 2)["wall_seconds"]["median"] for r in reps if r["none"])
         classes = sorted({k for r in reps for k, v in lock_waits(r["run2"]).items()})
         waits = {}
         for k in classes:
@@ -97,6 +107,10 @@ def validate(cases):
                      "runs": len(reps), "measured_1": m1, "simulated_1": s1,
                      "error_1": s1 / m1 - 1, "measured_2": m2, "predicted_2": p2,
                      "error_2": p2 / m2 - 1,
+                     "predicted_2_cross": cross2,
+                     "error_2_cross": cross2 / m2 - 1 if cross2 else None,
+                     "predicted_2_uncalibrated": none2,
+                     "error_2_uncalibrated": none2 / m2 - 1 if none2 else None,
                      "simulated_2_from_2": self2,
                      "error_2_from_2": self2 / m2 - 1 if self2 else None,
                      "elements_2_vs_1": elements, "lock_wait_seconds": waits})
@@ -112,18 +126,23 @@ def sec(x):
 
 
 def table(rows):
-    lines = ["| scene | variant | queue | runs | measured 1 | simulated 1 | error | measured 2 | "
-             "predicted 2 (1-thread trace) | error | simulated 2 (2-thread trace) | error | "
-             "2-thread elements vs 1 |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["Times are medians over the runs; errors are simulated / measured - 1. The 2-thread "
+             "predictions replay the 1-thread trace: calibrated on the same scene's 2-thread "
+             "trace (own), on the other scene's (cross), or not at all (none); the last column "
+             "replays the 2-thread trace itself.", "",
+             "| scene | variant | queue | runs | measured 1 | simulated 1 | error | measured 2 | "
+             "predicted 2, own | error | cross | error | none | error | from 2-thread trace | error |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['variant']} | {r['queue']} | {r['runs']} | "
                      f"{sec(r['measured_1'])} | {sec(r['simulated_1'])} | {pct(r['error_1'])} | "
                      f"{sec(r['measured_2'])} | {sec(r['predicted_2'])} | {pct(r['error_2'])} | "
-                     f"{sec(r['simulated_2_from_2'])} | {pct(r['error_2_from_2'])} | "
-                     f"{pct(r['elements_2_vs_1'])} |")
+                     f"{sec(r['predicted_2_cross'])} | {pct(r['error_2_cross'])} | "
+                     f"{sec(r['predicted_2_uncalibrated'])} | {pct(r['error_2_uncalibrated'])} | "
+                     f"{sec(r['simulated_2_from_2'])} | {pct(r['error_2_from_2'])} |")
     lines += ["", "Lock wait at 2 threads, seconds summed over workers: measured (the 2-thread "
-              "run) / predicted from the 1-thread trace / simulated from the 2-thread trace:", "",
+              "run) / predicted from the 1-thread trace (own calibration) / simulated from the "
+              "2-thread trace:", "",
               "| scene | variant | queue | class | measured | predicted | from 2-thread trace |",
               "|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -161,6 +180,11 @@ def figures(cases, out, machine):
         ax.plot(t, [s["speedup_vs_one_thread"] for s in sims], linestyle="--" if naive else "-",
                 color=COLOURS[c["variant"]], alpha=0.6 if naive else 1.0, marker="x",
                 label=f"{c['variant']}, {first} list (simulated)")
+        if c["variant"] == "transfer" and rep.get("none"):
+            bare = rep["none"]["configurations"]
+            ax.plot([s["threads"] for s in bare], [s["speedup_vs_one_thread"] for s in bare],
+                    linestyle=":", color=COLOURS[c["variant"]], alpha=0.6 if naive else 1.0,
+                    label=f"transfer, {first} list (simulated, no sharing costs)")
         one = rep["run1"]["stats"]["wall_seconds"]
         ax.plot([1, 2], [1, one / rep["run2"]["stats"]["wall_seconds"]], linestyle="none",
                 marker="s" if naive else "o", color=COLOURS[c["variant"]],
@@ -215,10 +239,11 @@ def figures(cases, out, machine):
             bottom = [0.0] * len(t)
             for k in classes:
                 v = [s["locks"][k]["wait_seconds"] for s in sims]
-                ax.bar([str(x) for x in t], v, bottom=bottom, label=k)
+                ax.bar([str(x) for x in t], v, bottom=bottom, label=k, color=CLASS_COLOURS.get(k))
                 bottom = [b + x for b, x in zip(bottom, v)]
             idle = [s["idle_task_seconds"] for s in sims]
-            ax.bar([str(x) for x in t], idle, bottom=bottom, label="idle for tasks", alpha=0.4)
+            ax.bar([str(x) for x in t], idle, bottom=bottom, label="idle for tasks", color="grey",
+                   alpha=0.4)
             ax.set_xlabel("processors")
             ax.set_ylabel("seconds, summed over processors")
             ax.set_title(f"transfer, {c['queue']} list")
@@ -232,20 +257,23 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--out")
+    ap.add_argument("--table", help="where validation.{json,md} go (default: DIR)")
     ap.add_argument("--machine", help="label of the measured points (default: DIR's name)")
     args = ap.parse_args()
     cases = collect(args.dir)
     if not cases:
         sys.exit(f"simulation: {args.dir}: no complete case (run scripts/simulate-validate)")
     rows = validate(cases)
-    with open(os.path.join(args.dir, "validation.json"), "w") as f:
+    tables = args.table or args.dir
+    os.makedirs(tables, exist_ok=True)
+    with open(os.path.join(tables, "validation.json"), "w") as f:
         json.dump(rows, f, indent=1)
-    with open(os.path.join(args.dir, "validation.md"), "w") as f:
+    with open(os.path.join(tables, "validation.md"), "w") as f:
         f.write(table(rows))
     out = args.out or os.path.join(args.dir, "figures")
     os.makedirs(out, exist_ok=True)
     wrote = figures(cases, out, args.machine or os.path.basename(os.path.normpath(args.dir)))
-    print(f"simulation: wrote {args.dir}/validation.md and {', '.join(wrote) or 'no figures'} in {out}")
+    print(f"simulation: wrote {tables}/validation.md and {', '.join(wrote) or 'no figures'} in {out}")
 
 
 if __name__ == "__main__":

@@ -18,7 +18,9 @@ add_library(hrad_bench STATIC
   regression_measure.cpp
   stress_command.cpp
   result_json.cpp
+  sim_calibration.cpp
   sim_engine.cpp
+  sim_trace.cpp
   sim_workload.cpp
   simulate.cpp
   simulate_command.cpp

@@ -7,6 +7,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "bench/sim_trace.h"
 #include "solver/sync.h"
 
 namespace hrad {
@@ -15,9 +16,7 @@ namespace {
 constexpr uint8_t kTaskManagerClass = static_cast<uint8_t>(LockClass::kTaskManager);
 constexpr uint8_t kSortedListClass = static_cast<uint8_t>(LockClass::kSortedList);
 
-struct Bad : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using Bad = SimTraceError;
 
 // One worker's events as a line of steps on its own clock with every wait cut out: lock
 // waits [request, acquired), idle waits and the barrier; each step handed to `emit` in
@@ -25,43 +24,6 @@ struct Bad : std::runtime_error {
 // on the marks.
 struct Span {
   uint64_t first = 0, last = 0;  // raw TSC of the worker's first and last event
-};
-
-// A worker's own clock: raw TSC less every wait before it (lock waits [request, acquired),
-// idle waits, the barrier; merged, since a relock's wait lies inside an idle one).
-class OwnClock {
- public:
-  OwnClock(const TraceEvent* ev, size_t n) {
-    std::vector<std::pair<uint64_t, uint64_t>> cut;
-    for (size_t i = 0; i < n; ++i) {
-      const TraceEvent& e = ev[i];
-      if (e.kind == TraceKind::kLock && e.mid > e.start) cut.push_back({e.start, e.mid});
-      if ((e.kind == TraceKind::kIdle || e.kind == TraceKind::kBarrier) && e.end > e.start)
-        cut.push_back({e.start, e.end});
-    }
-    std::sort(cut.begin(), cut.end());
-    for (const auto& c : cut) {
-      if (!merged_.empty() && c.first <= merged_.back().second)
-        merged_.back().second = std::max(merged_.back().second, c.second);
-      else
-        merged_.push_back(c);
-    }
-    before_.assign(merged_.size() + 1, 0);  // cut cycles before interval i
-    for (size_t i = 0; i < merged_.size(); ++i)
-      before_[i + 1] = before_[i] + (merged_[i].second - merged_[i].first);
-  }
-  uint64_t operator()(uint64_t t) const {
-    const size_t i = std::upper_bound(merged_.begin(), merged_.end(),
-                                      std::pair<uint64_t, uint64_t>(t, ~uint64_t{0})) -
-                     merged_.begin();  // intervals starting at or before t
-    if (i == 0) return t;
-    const auto& m = merged_[i - 1];
-    return t >= m.second ? t - before_[i] : m.first - before_[i - 1];
-  }
-
- private:
-  std::vector<std::pair<uint64_t, uint64_t>> merged_;
-  std::vector<uint64_t> before_;
 };
 
 // Mutexes renumbered densely (class, traced number) -> 1, 2, …: a corrupt number cannot make
@@ -419,170 +381,7 @@ int64_t DropSortedList(SimOps& ops) {
   return dropped;
 }
 
-// The median handoff of the traced run's contended acquisitions: from the holder's release
-// to the waiter's acquisition, on each mutex; and per class the mean own-clock hold after
-// the same worker's and after another's.
-struct LockHold {
-  uint64_t start, mid, end, hold, after;  // after: the releaser's own-clock gap to its next step
-  uint32_t mutex;
-  uint16_t worker;
-  uint8_t lock_class;
-};
-
-void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
-             SimCalibration& c) {
-  std::sort(holds.begin(), holds.end(), [](const LockHold& x, const LockHold& y) {
-    return std::tie(x.lock_class, x.mutex, x.mid) < std::tie(y.lock_class, y.mutex, y.mid);
-  });
-  std::array<double, kLockClasses> same{}, other{}, woke{}, quiet{};
-  std::array<int64_t, kLockClasses> woke_n{}, quiet_n{};
-  for (size_t i = 0; i < holds.size(); ++i) {
-    const LockHold& h = holds[i];
-    if (h.lock_class >= kLockClasses) continue;
-    const bool next_same_mutex = i + 1 < holds.size() && holds[i + 1].lock_class == h.lock_class &&
-                                 holds[i + 1].mutex == h.mutex;
-    // Did this release wake a waiter (the next holder asked before it)?
-    if (next_same_mutex && holds[i + 1].worker != h.worker && holds[i + 1].start < h.end)
-      woke[h.lock_class] += static_cast<double>(h.after), ++woke_n[h.lock_class];
-    else
-      quiet[h.lock_class] += static_cast<double>(h.after), ++quiet_n[h.lock_class];
-    if (i == 0) continue;
-    const LockHold& prev = holds[i - 1];
-    if (h.lock_class != prev.lock_class || h.mutex != prev.mutex) continue;
-    if (h.worker == prev.worker)
-      same[h.lock_class] += static_cast<double>(h.hold), ++c.same_count[h.lock_class];
-    else
-      other[h.lock_class] += static_cast<double>(h.hold), ++c.other_count[h.lock_class];
-  }
-  for (int k = 0; k < kLockClasses; ++k) {
-    c.same_hold[k] = c.same_count[k] > 0 ? same[k] / c.same_count[k] : 0;
-    c.other_hold[k] = c.other_count[k] > 0 ? other[k] / c.other_count[k] : 0;
-    if (c.same_count[k] >= 20 && c.other_count[k] >= 20 && c.other_hold[k] > c.same_hold[k])
-      c.migration_cycles[k] = static_cast<uint64_t>(c.other_hold[k] - c.same_hold[k]);
-    c.woke_count[k] = woke_n[k];
-    c.after_wake[k] = woke_n[k] > 0 ? woke[k] / woke_n[k] : 0;
-    c.after_quiet[k] = quiet_n[k] > 0 ? quiet[k] / quiet_n[k] : 0;
-    if (woke_n[k] >= 20 && quiet_n[k] >= 20 && c.after_wake[k] > c.after_quiet[k])
-      c.wake_cycles[k] = static_cast<uint64_t>(c.after_wake[k] - c.after_quiet[k]);
-  }
-  // Handoffs: a contended acquisition right after the previous holder's release.
-  std::map<std::pair<uint8_t, uint32_t>, std::vector<const TraceEvent*>> by_mutex;
-  for (const TraceEvent& e : events)
-    if (e.kind == TraceKind::kLock) by_mutex[{e.code, e.a}].push_back(&e);
-  std::vector<uint64_t> gaps;
-  for (auto& [key, v] : by_mutex) {
-    std::sort(v.begin(), v.end(), [](const TraceEvent* x, const TraceEvent* y) { return x->mid < y->mid; });
-    for (size_t i = 1; i < v.size(); ++i)
-      if (v[i]->mid > v[i]->start && v[i - 1]->end >= v[i]->start && v[i - 1]->end <= v[i]->mid)
-        gaps.push_back(v[i]->mid - v[i - 1]->end);
-  }
-  c.handoffs = static_cast<int64_t>(gaps.size());
-  // Too few to be a latency rather than an accident of two events.
-  if (gaps.size() < 20) return;
-  // The mean, since what a model of the waits must get right is their sum; gaps past 1 ms
-  // (the waiter's vCPU preempted) left out, and counted.
-  double sum = 0;
-  int64_t kept = 0;
-  for (uint64_t g : gaps)
-    if (g < 1'000'000) sum += static_cast<double>(g), ++kept;
-  c.handoff_outliers = c.handoffs - kept;
-  c.handoff_cycles = kept > 0 ? static_cast<uint64_t>(sum / kept) : 0;
-  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-  c.handoff_median_cycles = gaps[gaps.size() / 2];
-}
-
-std::vector<uint64_t> EventsPerWorker(const Trace& trace) {
-  const std::vector<uint64_t> per_worker =
-      trace.header.value("events_per_worker", std::vector<uint64_t>{});
-  uint64_t total = 0;
-  for (uint64_t k : per_worker) {
-    if (k > trace.events.size() - total) throw Bad("events per worker add up to more than the events");
-    total += k;
-  }
-  if (total != trace.events.size()) throw Bad("events per worker do not add up to the events");
-  if (per_worker.empty() || per_worker.size() > 4096)
-    throw Bad(std::to_string(per_worker.size()) + " workers (1 to 4096)");
-  return per_worker;
-}
-
-// Each lock event of one worker's `n` with its exclusive hold and the gap after its release
-// to the worker's next recorded step, both on the worker's own clock (its waits cut out).
-// Exclusive: less the sections nested in it, each with the gap after its release (a
-// receiver's section holds the sorted list's, whose slow-down and futex wake are the
-// list's, counted there).
-template <class Visit>
-void ExclusiveHolds(const TraceEvent* ev, size_t n, Visit&& visit) {
-  const OwnClock own(ev, n);
-  std::vector<uint64_t> steps;  // every boundary of every event, raw
-  steps.reserve(2 * n);
-  std::vector<uint32_t> locks;
-  for (size_t i = 0; i < n; ++i) {
-    steps.push_back(ev[i].start);
-    if (ev[i].end != ev[i].start) steps.push_back(ev[i].end);
-    if (ev[i].kind == TraceKind::kLock) locks.push_back(static_cast<uint32_t>(i));
-  }
-  std::sort(steps.begin(), steps.end());
-  std::sort(locks.begin(), locks.end(), [&](uint32_t x, uint32_t y) {
-    return ev[x].mid != ev[y].mid ? ev[x].mid < ev[y].mid : ev[x].end > ev[y].end;
-  });
-  std::vector<uint64_t> hold(locks.size()), after(locks.size());
-  std::vector<size_t> open;  // the sections containing the current one, innermost last
-  for (size_t j = 0; j < locks.size(); ++j) {
-    const TraceEvent& e = ev[locks[j]];
-    hold[j] = own(e.end) - own(e.mid);
-    const auto next = std::upper_bound(steps.begin(), steps.end(), e.end);
-    after[j] = next == steps.end() ? 0 : own(*next) - own(e.end);
-    while (!open.empty() && ev[locks[open.back()]].end <= e.mid) open.pop_back();
-    if (!open.empty() && e.end <= ev[locks[open.back()]].end) {
-      uint64_t& parent = hold[open.back()];
-      parent -= std::min(parent, hold[j] + after[j]);
-    }
-    open.push_back(j);
-  }
-  for (size_t j = 0; j < locks.size(); ++j) visit(ev[locks[j]], hold[j], after[j]);
-}
-
-// Every lock event's exclusive hold and the gap after it, worker by worker.
-std::vector<LockHold> Holds(const Trace& trace) {
-  std::vector<LockHold> holds;
-  size_t at = 0;
-  for (uint64_t k : EventsPerWorker(trace)) {
-    ExclusiveHolds(trace.events.data() + at, k, [&](const TraceEvent& e, uint64_t hold, uint64_t after) {
-      holds.push_back({e.start, e.mid, e.end, hold, after, e.a, e.worker, e.code});
-    });
-    at += k;
-  }
-  return holds;
-}
-
 }  // namespace
-
-std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
-  SimCalibration c;
-  try {
-    if (!trace.header.value("complete", false)) throw Bad("the trace is cut short");
-    const std::vector<uint64_t> per_worker = EventsPerWorker(trace);
-    if (per_worker.size() < 2)
-      throw Bad("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
-    Measure(Holds(trace), trace.events, c);
-    c.scene = trace.header.value("scene", "");
-    c.patches = trace.header.value("patches", 0);
-  } catch (const std::exception& e) {
-    *why = e.what();
-    return std::nullopt;
-  }
-  return c;
-}
-
-void CalibrateFor(const SimWorkload& w, SimCalibration& c) {
-  c.shared_cycles = {};
-  if (w.traced_threads != 1) return;  // its costs already are those of a shared machine
-  // A section's slow-down is its own scene's: another scene's sections are other work.
-  if (c.scene != w.scene || c.patches != w.patches) return;
-  for (int k = 0; k < kLockClasses; ++k)
-    if (w.acquisitions[k] >= 20 && c.same_count[k] >= 20 && c.same_hold[k] > w.mean_hold[k])
-      c.shared_cycles[k] = static_cast<uint64_t>(c.same_hold[k] - w.mean_hold[k]);
-}
 
 uint64_t ComputeCycles(const SimOps& ops) {
   uint64_t c = 0;

@@ -13,6 +13,16 @@ constexpr uint32_t kProtocolLock = 0;  // the traced mutexes are numbered from 1
 constexpr int kWork = 0;               // the condition idle workers wait on
 constexpr LockClass kTm = LockClass::kTaskManager;
 
+// After a task, with the protocol lock held: wake the idle, leave the lock for the worker
+// loop's own work, take it again and ask for the next task (`next`).
+void BackToTheLock(SimEngine& e, int p, uint64_t tail, int next) {
+  e.NotifyAll(p, kWork);
+  e.Release(p, kProtocolLock, kTm);
+  e.Compute(p, tail);
+  e.Acquire(p, kProtocolLock, kTm);
+  e.Then(p, next);
+}
+
 // The paper's task manager (variants/task_manager.cpp) with the trace's shot order.
 class TransferProtocol final : public SimProtocol {
  public:
@@ -53,22 +63,12 @@ class TransferProtocol final : public SimProtocol {
         --incoming_[w_.shots[s].transfers[i].receiver];
         if (--remaining_[s] == 0) return Finish(e, p, s);
         --in_flight_;
-        e.NotifyAll(p, kWork);
-        e.Release(p, kProtocolLock, kTm);
-        e.Compute(p, w_.tail_cycles);
-        e.Acquire(p, kProtocolLock, kTm);
-        e.Then(p, kNext);
-        return;
+        return BackToTheLock(e, p, w_.tail_cycles, kNext);
       }
       case kErase:
         --in_flight_;
         shooting_[w_.shots[arg].emitter] = 0;
-        e.NotifyAll(p, kWork);
-        e.Release(p, kProtocolLock, kTm);
-        e.Compute(p, w_.tail_cycles);
-        e.Acquire(p, kProtocolLock, kTm);
-        e.Then(p, kNext);
-        return;
+        return BackToTheLock(e, p, w_.tail_cycles, kNext);
     }
   }
   int64_t transfers() const { return transfers_; }
@@ -163,12 +163,7 @@ class EmitterProtocol final : public SimProtocol {
     if (tag == kEnd) {
       --active_;
       shooting_[w_.shots[arg].emitter] = 0;
-      e.NotifyAll(p, kWork);
-      e.Release(p, kProtocolLock, kTm);
-      e.Compute(p, w_.tail_cycles);
-      e.Acquire(p, kProtocolLock, kTm);
-      e.Then(p, kNext);
-      return;
+      return BackToTheLock(e, p, w_.tail_cycles, kNext);
     }
     if (next_ < w_.shots.size() && !shooting_[w_.shots[next_].emitter]) {
       const int s = static_cast<int>(next_++);

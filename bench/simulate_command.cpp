@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bench/output_file.h"
+#include "bench/sim_calibration.h"
 #include "bench/simulate.h"
 #include "bench/trace_file.h"
 
@@ -91,9 +92,9 @@ CLI::App* AddSimulateCommand(CLI::App& app, SimulateArgs* a) {
   cmd->add_option("--scheduler", a->scheduler, "The trace's scheduler (checked)");
   cmd->add_option("--lures", a->lures, "on|off: the trace's (checked)");
   cmd->add_option("--calibrate", a->calibrate,
-                  "A trace on 2+ threads measuring the machine's sharing costs: lock handoff "
-                  "and cache-line migration per lock class (default: TRACE's own, if it has "
-                  "2+ threads; else none)");
+                  "A trace on 2+ threads measuring the machine's sharing costs: lock handoff, "
+                  "and per lock class cache-line migration, wake-up and (same scene only) "
+                  "slow-down; default none");
   cmd->add_option("--handoff-cycles", a->handoff_cycles,
                   "Cycles from a release or notify to the waiter running (default: the "
                   "calibration's median)");

@@ -101,6 +101,29 @@ TEST(Figures, EveryFigureInPngAndSvg) {
     }
 }
 
+// analysis/simulation.py on the committed validation (results/simulation/debian-vm-2cpu):
+// the table has every case, and the three simulated figures come in PNG and SVG.
+TEST(Figures, SimulationTableAndFiguresFromTheCommittedResults) {
+  if (!HaveMatplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
+  const fs::path dir = fs::path(::testing::TempDir()) / "hrad_figures_test_simulation";
+  fs::remove_all(dir);
+  std::string output;
+  std::string cmd = "/usr/bin/python3 " HRAD_SOURCE_DIR "/analysis/simulation.py";
+  cmd += " " HRAD_SOURCE_DIR "/results/simulation/debian-vm-2cpu";
+  cmd += " --out " + (dir / "figures").string();
+  cmd += " --table " + dir.string();
+  ASSERT_EQ(::Run(cmd, &output), 0) << output;
+  for (const char* name : {"fig5_1a", "fig5_1b", "locks"})
+    for (const char* ext : {".png", ".svg"}) {
+      const fs::path p = dir / "figures" / (std::string(name) + ext);
+      EXPECT_TRUE(fs::exists(p) && fs::file_size(p) > 1000u) << p << "\n" << output;
+    }
+  std::ifstream in(dir / "validation.json");
+  const json rows = json::parse(in);
+  ASSERT_EQ(rows.size(), 12u);  // 2 scenes x 3 variants x 2 lists
+  for (const json& r : rows) EXPECT_NEAR(r["error_1"].get<double>(), 0.0, 0.001) << r.dump();
+}
+
 TEST(Figures, MissingDataSkipsFiguresWithAMessage) {
   if (!HaveMatplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib";
   const fs::path dir = fs::path(::testing::TempDir()) / "hrad_figures_test_empty";

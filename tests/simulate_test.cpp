@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench/sim_calibration.h"
 #include "bench/sim_workload.h"
 #include "bench/simulate.h"
 #include "bench/trace_file.h"

@@ -1,0 +1,128 @@
+// The calibration: see sim_calibration.h.
+#include "bench/sim_calibration.h"
+
+#include <algorithm>
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include "bench/sim_trace.h"
+
+namespace hrad {
+namespace {
+
+// The median handoff of the traced run's contended acquisitions: from the holder's release
+// to the waiter's acquisition, on each mutex; and per class the mean own-clock hold after
+// the same worker's and after another's.
+struct LockHold {
+  uint64_t start, mid, end, hold, after;  // after: the releaser's own-clock gap to its next step
+  uint32_t mutex;
+  uint16_t worker;
+  uint8_t lock_class;
+};
+
+void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
+             SimCalibration& c) {
+  std::sort(holds.begin(), holds.end(), [](const LockHold& x, const LockHold& y) {
+    return std::tie(x.lock_class, x.mutex, x.mid) < std::tie(y.lock_class, y.mutex, y.mid);
+  });
+  std::array<double, kLockClasses> same{}, other{}, woke{}, quiet{};
+  std::array<int64_t, kLockClasses> woke_n{}, quiet_n{};
+  for (size_t i = 0; i < holds.size(); ++i) {
+    const LockHold& h = holds[i];
+    if (h.lock_class >= kLockClasses) continue;
+    const bool next_same_mutex = i + 1 < holds.size() && holds[i + 1].lock_class == h.lock_class &&
+                                 holds[i + 1].mutex == h.mutex;
+    // Did this release wake a waiter (the next holder asked before it)?
+    if (next_same_mutex && holds[i + 1].worker != h.worker && holds[i + 1].start < h.end)
+      woke[h.lock_class] += static_cast<double>(h.after), ++woke_n[h.lock_class];
+    else
+      quiet[h.lock_class] += static_cast<double>(h.after), ++quiet_n[h.lock_class];
+    if (i == 0) continue;
+    const LockHold& prev = holds[i - 1];
+    if (h.lock_class != prev.lock_class || h.mutex != prev.mutex) continue;
+    if (h.worker == prev.worker)
+      same[h.lock_class] += static_cast<double>(h.hold), ++c.same_count[h.lock_class];
+    else
+      other[h.lock_class] += static_cast<double>(h.hold), ++c.other_count[h.lock_class];
+  }
+  for (int k = 0; k < kLockClasses; ++k) {
+    c.same_hold[k] = c.same_count[k] > 0 ? same[k] / c.same_count[k] : 0;
+    c.other_hold[k] = c.other_count[k] > 0 ? other[k] / c.other_count[k] : 0;
+    if (c.same_count[k] >= 20 && c.other_count[k] >= 20 && c.other_hold[k] > c.same_hold[k])
+      c.migration_cycles[k] = static_cast<uint64_t>(c.other_hold[k] - c.same_hold[k]);
+    c.woke_count[k] = woke_n[k];
+    c.after_wake[k] = woke_n[k] > 0 ? woke[k] / woke_n[k] : 0;
+    c.after_quiet[k] = quiet_n[k] > 0 ? quiet[k] / quiet_n[k] : 0;
+    if (woke_n[k] >= 20 && quiet_n[k] >= 20 && c.after_wake[k] > c.after_quiet[k])
+      c.wake_cycles[k] = static_cast<uint64_t>(c.after_wake[k] - c.after_quiet[k]);
+  }
+  // Handoffs: a contended acquisition right after the previous holder's release.
+  std::map<std::pair<uint8_t, uint32_t>, std::vector<const TraceEvent*>> by_mutex;
+  for (const TraceEvent& e : events)
+    if (e.kind == TraceKind::kLock) by_mutex[{e.code, e.a}].push_back(&e);
+  std::vector<uint64_t> gaps;
+  for (auto& [key, v] : by_mutex) {
+    std::sort(v.begin(), v.end(), [](const TraceEvent* x, const TraceEvent* y) { return x->mid < y->mid; });
+    for (size_t i = 1; i < v.size(); ++i)
+      if (v[i]->mid > v[i]->start && v[i - 1]->end >= v[i]->start && v[i - 1]->end <= v[i]->mid)
+        gaps.push_back(v[i]->mid - v[i - 1]->end);
+  }
+  c.handoffs = static_cast<int64_t>(gaps.size());
+  // Too few to be a latency rather than an accident of two events.
+  if (gaps.size() < 20) return;
+  // The mean, since what a model of the waits must get right is their sum; gaps past 1 ms
+  // (the waiter's vCPU preempted) left out, and counted.
+  double sum = 0;
+  int64_t kept = 0;
+  for (uint64_t g : gaps)
+    if (g < 1'000'000) sum += static_cast<double>(g), ++kept;
+  c.handoff_outliers = c.handoffs - kept;
+  c.handoff_cycles = kept > 0 ? static_cast<uint64_t>(sum / kept) : 0;
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  c.handoff_median_cycles = gaps[gaps.size() / 2];
+}
+
+// Every lock event's exclusive hold and the gap after it, worker by worker.
+std::vector<LockHold> Holds(const Trace& trace) {
+  std::vector<LockHold> holds;
+  size_t at = 0;
+  for (uint64_t k : EventsPerWorker(trace)) {
+    ExclusiveHolds(trace.events.data() + at, k, [&](const TraceEvent& e, uint64_t hold, uint64_t after) {
+      holds.push_back({e.start, e.mid, e.end, hold, after, e.a, e.worker, e.code});
+    });
+    at += k;
+  }
+  return holds;
+}
+
+}  // namespace
+
+std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
+  SimCalibration c;
+  try {
+    if (!trace.header.value("complete", false)) throw SimTraceError("the trace is cut short");
+    const std::vector<uint64_t> per_worker = EventsPerWorker(trace);
+    if (per_worker.size() < 2)
+      throw SimTraceError("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
+    Measure(Holds(trace), trace.events, c);
+    c.scene = trace.header.value("scene", "");
+    c.patches = trace.header.value("patches", 0);
+  } catch (const std::exception& e) {
+    *why = e.what();
+    return std::nullopt;
+  }
+  return c;
+}
+
+void CalibrateFor(const SimWorkload& w, SimCalibration& c) {
+  c.shared_cycles = {};
+  if (w.traced_threads != 1) return;  // its costs already are those of a shared machine
+  // A section's slow-down is its own scene's: another scene's sections are other work.
+  if (c.scene != w.scene || c.patches != w.patches) return;
+  for (int k = 0; k < kLockClasses; ++k)
+    if (w.acquisitions[k] >= 20 && c.same_count[k] >= 20 && c.same_hold[k] > w.mean_hold[k])
+      c.shared_cycles[k] = static_cast<uint64_t>(c.same_hold[k] - w.mean_hold[k]);
+}
+
+}  // namespace hrad

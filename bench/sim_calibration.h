@@ -1,0 +1,48 @@
+// What the machine adds to a traced workload when it is shared, measured on a trace of two or
+// more workers: `hrad simulate --calibrate`.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "bench/sim_workload.h"
+#include "bench/trace_file.h"
+#include "solver/sync.h"
+
+namespace hrad {
+
+// What a trace of two or more workers says the machine adds to the work when it is shared:
+// the lock handoff (from a release to the waiter holding the lock) and, per lock class, the
+// cache-line migration a critical section pays when the mutex's last holder was another
+// worker (its data were last written on another core): the mean hold, waits excluded, after
+// another worker's minus after its own (holds exclusive of the sections nested inside);
+// and the wake-up a release pays when a waiter is
+// queued (a futex wake): the releaser's mean gap to its next step after such a release,
+// minus after one nobody waited for. A 1-thread trace has none of them.
+struct SimCalibration {
+  std::string from;  // the trace measured, or why none
+  std::string scene;  // the calibration trace's scene and surfaces
+  int patches = 0;
+  uint64_t handoff_cycles = 0;  // the mean, gaps past 1 ms left out (0 with fewer than 20)
+  uint64_t handoff_median_cycles = 0;
+  int64_t handoffs = 0, handoff_outliers = 0;
+  std::array<uint64_t, kLockClasses> migration_cycles{};  // 0 with fewer than 20 of either
+  std::array<double, kLockClasses> same_hold{}, other_hold{};
+  std::array<int64_t, kLockClasses> same_count{}, other_count{};
+  std::array<uint64_t, kLockClasses> wake_cycles{};  // 0 with fewer than 20 of either
+  // Set against a 1-thread workload of the same scene (CalibrateFor): every critical section
+  // of the class costs this much more when the machine is shared at all, the mean hold after
+  // the same worker's on the calibration trace less the workload's own mean hold.
+  std::array<uint64_t, kLockClasses> shared_cycles{};
+  std::array<double, kLockClasses> after_wake{}, after_quiet{};
+  std::array<int64_t, kLockClasses> woke_count{};
+};
+// Null (and `why`) when the trace is not whole or has one worker.
+std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why);
+
+// Sets `c.shared_cycles` for simulating the 1-thread workload `w` (nothing for another).
+void CalibrateFor(const SimWorkload& w, SimCalibration& c);
+
+}  // namespace hrad
