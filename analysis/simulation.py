@@ -31,6 +31,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figures import save  # noqa: E402  (analysis/figures.py: PNG and SVG, the same way)
+
 COLOURS = {"transfer": "tab:red", "emitter": "tab:blue", "element": "tab:green"}
 CLASS_COLOURS = {"task_manager": "tab:green", "sorted_list": "tab:orange", "receiver": "tab:blue",
                  "pending_lures": "tab:purple", "allocator": "tab:brown", "task_deque": "tab:pink",
@@ -152,14 +154,6 @@ def table(rows):
                          f"{f(v['measured_2'])} | {f(v['predicted_2'])} | "
                          f"{f(v['simulated_2_from_2'])} |")
     return "\n".join(lines) + "\n"
-
-
-def save(fig, out, name, wrote):
-    for ext in ("png", "svg"):
-        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=120 if ext == "png" else None,
-                    bbox_inches="tight")
-    plt.close(fig)
-    wrote.append(name)
 
 
 def figures(cases, out, machine):

@@ -13,6 +13,20 @@ constexpr uint32_t kProtocolLock = 0;  // the traced mutexes are numbered from 1
 constexpr int kWork = 0;               // the condition idle workers wait on
 constexpr LockClass kTm = LockClass::kTaskManager;
 
+// No task for this worker, with the protocol lock held: the run is over (wake the others and
+// leave), or wait for work and ask again (`next`).
+void EndOrWait(SimEngine& e, int p, bool over, int next) {
+  if (over) {
+    e.NotifyAll(p, kWork);
+    e.Release(p, kProtocolLock, kTm);
+    return;
+  }
+  e.Release(p, kProtocolLock, kTm);
+  e.Wait(p, kWork);
+  e.Acquire(p, kProtocolLock, kTm);
+  e.Then(p, next);
+}
+
 // After a task, with the protocol lock held: wake the idle, leave the lock for the worker
 // loop's own work, take it again and ask for the next task (`next`).
 void BackToTheLock(SimEngine& e, int p, uint64_t tail, int next) {
@@ -124,15 +138,7 @@ class TransferProtocol final : public SimProtocol {
         return;
       }
     }
-    if (queue_.empty() && in_flight_ == 0 && next_ >= w_.shots.size()) {
-      e.NotifyAll(p, kWork);  // the run is over
-      e.Release(p, kProtocolLock, kTm);
-      return;
-    }
-    e.Release(p, kProtocolLock, kTm);
-    e.Wait(p, kWork);
-    e.Acquire(p, kProtocolLock, kTm);
-    e.Then(p, kNext);
+    EndOrWait(e, p, queue_.empty() && in_flight_ == 0 && next_ >= w_.shots.size(), kNext);
   }
 
   const SimWorkload& w_;
@@ -178,15 +184,7 @@ class EmitterProtocol final : public SimProtocol {
       e.Then(p, kEnd, s);
       return;
     }
-    if (next_ >= w_.shots.size() && active_ == 0) {
-      e.NotifyAll(p, kWork);
-      e.Release(p, kProtocolLock, kTm);
-      return;
-    }
-    e.Release(p, kProtocolLock, kTm);
-    e.Wait(p, kWork);
-    e.Acquire(p, kProtocolLock, kTm);
-    e.Then(p, kNext);
+    EndOrWait(e, p, next_ >= w_.shots.size() && active_ == 0, kNext);
   }
 
  private:
