@@ -96,6 +96,36 @@ std::vector<LockHold> Holds(const Trace& trace) {
   return holds;
 }
 
+// Barrier wake-ups: each worker's idle stretches against the short ones of the others that
+// begin inside them (the last arrival's pass through the barrier).
+void MeasureWakeups(const Trace& trace, SimCalibration& c) {
+  std::vector<std::vector<std::pair<uint64_t, uint64_t>>> idle;  // per worker, sorted
+  size_t at = 0;
+  for (uint64_t k : EventsPerWorker(trace)) {
+    idle.emplace_back();
+    for (size_t i = at; i < at + k; ++i)
+      if (trace.events[i].kind == TraceKind::kIdle)
+        idle.back().push_back({trace.events[i].start, trace.events[i].end});
+    std::sort(idle.back().begin(), idle.back().end());
+    at += k;
+  }
+  double sum = 0;
+  for (size_t w = 0; w < idle.size(); ++w)
+    for (const auto& [a0, a1] : idle[w]) {
+      uint64_t arrival = 0;  // the latest short stretch of another worker inside [a0, a1)
+      for (size_t o = 0; o < idle.size(); ++o) {
+        if (o == w) continue;
+        auto it = std::lower_bound(idle[o].begin(), idle[o].end(), std::make_pair(a0, uint64_t{0}));
+        for (; it != idle[o].end() && it->first < a1; ++it)
+          if ((it->second - it->first) * 10 <= a1 - a0) arrival = std::max(arrival, it->first);
+      }
+      if (arrival == 0 || a1 - arrival >= 1'000'000) continue;
+      sum += static_cast<double>(a1 - arrival);
+      ++c.wakeups;
+    }
+  if (c.wakeups >= 20) c.wakeup_cycles = static_cast<uint64_t>(sum / c.wakeups);
+}
+
 }  // namespace
 
 std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
@@ -106,6 +136,7 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
     if (per_worker.size() < 2)
       throw SimTraceError("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
     Measure(Holds(trace), trace.events, c);
+    MeasureWakeups(trace, c);
     c.scene = trace.header.value("scene", "");
     c.patches = trace.header.value("patches", 0);
   } catch (const std::exception& e) {

@@ -28,6 +28,11 @@ struct SimCalibration {
   uint64_t handoff_cycles = 0;  // the mean, gaps past 1 ms left out (0 with fewer than 20)
   uint64_t handoff_median_cycles = 0;
   int64_t handoffs = 0, handoff_outliers = 0;
+  // A waiter woken by another worker's arrival (a barrier): from the arrival that let it go
+  // (another worker's idle stretch starting inside its own and at most a tenth as long) to
+  // its own stretch's end; the mean, gaps past 1 ms left out (0 with fewer than 20).
+  uint64_t wakeup_cycles = 0;
+  int64_t wakeups = 0;
   std::array<uint64_t, kLockClasses> migration_cycles{};  // 0 with fewer than 20 of either
   std::array<double, kLockClasses> same_hold{}, other_hold{};
   std::array<int64_t, kLockClasses> same_count{}, other_count{};

@@ -243,8 +243,9 @@ void SimEngine::Advance(int proc, SimProtocol& protocol) {
         // The last to arrive (the latest: events run in time order) lets everyone go.
         for (int q : arrived) {
           Proc& w = procs_[q];
-          counts_.idle += p.now - w.since;
-          w.now = p.now;
+          const uint64_t go = q == proc ? p.now : p.now + machine_.wakeup_cycles;
+          counts_.idle += go - w.since;
+          w.now = go;
           w.blocked = false;
           if (q != proc) Ready(q);
         }

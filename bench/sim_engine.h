@@ -3,7 +3,8 @@
 // global time order. Mutexes behave as glibc's: a release frees the lock and wakes the
 // longest waiter, who tries again `handoff` cycles later; whoever asks meanwhile takes the
 // lock first (barging) and the woken one waits again. A condition wakes its waiters
-// `handoff` cycles after the notify; a barrier lets all go when the last arrives. Every cycle of every processor is
+// `handoff` cycles after the notify; a barrier lets all go when the last arrives, the waiters
+// `wakeup` cycles later. Every cycle of every processor is
 // in one bucket: compute, lock wait by class, idle (waiting for a task or at a barrier
 // inside the run), or the final barrier, so the buckets add up to P x the simulated time.
 // With a calibration, a critical section whose mutex was last held by another processor
@@ -39,6 +40,7 @@ struct SimMachine {
   std::array<uint64_t, kLockClasses> migration_cycles{};
   std::array<uint64_t, kLockClasses> wake_cycles{};
   std::array<uint64_t, kLockClasses> shared_cycles{};  // every section, when P > 1
+  uint64_t wakeup_cycles = 0;  // a barrier's waiters run this long after the last arrival
 };
 
 class SimEngine;

@@ -26,7 +26,8 @@ const char* const kLeavesOut[] = {
     "lure's copy and merge are not added",
     "element level: split transfers become 4P equal pieces (the run expands the "
     "refinement's top into 2P to 4P subtrees of unequal cost), the pool's lock is not "
-    "modelled, and culling rays are shared evenly",
+    "modelled, culling rays are shared evenly (worker 0's ray generation and collection "
+    "included), and a barrier's waiters all wake one constant latency after the last arrival",
     "lock handoff and wake-up: one constant latency (handoff_cycles) for every contended "
     "acquisition and every notify, and one constant cost to the releaser per class "
     "(wake_cycles) for a release that wakes a waiter, measured on the calibration trace",
@@ -64,6 +65,8 @@ nlohmann::json CalibrationJson(const SimCalibration& c, bool handoff_given) {
           {"handoff_cycles_measured", c.handoff_cycles},
           {"handoff_median_cycles", c.handoff_median_cycles},
           {"handoffs_past_1ms", c.handoff_outliers},
+          {"barrier_wakeup_cycles", c.wakeup_cycles},
+          {"barrier_wakeups", c.wakeups},
           {"handoff_given", handoff_given},
           {"contended_handoffs", c.handoffs},
           {"lock_classes", classes}};
@@ -145,7 +148,7 @@ int RunSimulateCommand(const SimulateArgs& a) {
       // Its pieces already cost what sharing made them cost: only the handoff (its waits
       // were cut out) is added.
       cal.migration_cycles = {}, cal.wake_cycles = {}, cal.shared_cycles = {};
-      cal.from += " (handoff only: the trace's own costs include sharing)";
+      cal.from += " (handoff and barrier wake-up only: the trace's own costs include sharing)";
     }
   }
   SimMachine machine;
@@ -154,6 +157,7 @@ int RunSimulateCommand(const SimulateArgs& a) {
   machine.migration_cycles = cal.migration_cycles;
   machine.wake_cycles = cal.wake_cycles;
   machine.shared_cycles = cal.shared_cycles;
+  machine.wakeup_cycles = cal.wakeup_cycles;
   const double hz = w->cycles_per_second;
   // The engine's checks (a release of a lock not held, a processor never finishing) mean
   // a trace that breaks its protocol: bad input.
