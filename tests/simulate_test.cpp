@@ -271,6 +271,24 @@ TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
   EXPECT_EQ(c->migration_cycles[k], 300u);
   EXPECT_EQ(c->handoff_cycles, 50u);
   EXPECT_EQ(c->other_count[k], 99);
+  // Barrier wake-ups: worker 0 waits [t, t + 4000), worker 1 passes [t + 1000, t + 1010):
+  // worker 0 ran 3000 cycles after the arrival that let it go.
+  Trace bar;
+  std::vector<TraceEvent> b0, b1;
+  for (int i = 0; i < 25; ++i) {
+    const uint64_t at = 10'000'000 + 100'000 * static_cast<uint64_t>(i);
+    b0.push_back(MakeTraceEvent(TraceKind::kIdle, 0, at, at, at + 4000));
+    TraceEvent pass = MakeTraceEvent(TraceKind::kIdle, 0, at + 1000, at + 1000, at + 1010);
+    pass.worker = 1;
+    b1.push_back(pass);
+  }
+  bar.events = b0;
+  bar.events.insert(bar.events.end(), b1.begin(), b1.end());
+  bar.header = {{"complete", true}, {"events_per_worker", {b0.size(), b1.size()}}};
+  const std::optional<SimCalibration> cb = Calibrate(bar, &why);
+  ASSERT_TRUE(cb) << why;
+  EXPECT_EQ(cb->wakeup_cycles, 3000u);
+  EXPECT_EQ(cb->wakeups, 25);
   // A 1-worker trace has nothing to calibrate.
   tr.header["events_per_worker"] = {tr.events.size()};
   EXPECT_FALSE(Calibrate(tr, &why));
