@@ -137,6 +137,7 @@ class TransferProtocol final : public SimProtocol {
         e.Then(p, kPush, s);
         return;
       }
+      if (delayed_at_ != next_) delayed_at_ = next_, ++delayed_;
     }
     EndOrWait(e, p, queue_.empty() && in_flight_ == 0 && next_ >= w_.shots.size(), kNext);
   }
@@ -150,6 +151,13 @@ class TransferProtocol final : public SimProtocol {
   size_t next_ = 0;
   int in_flight_ = 0;
   int64_t transfers_ = 0;
+ public:
+  // Shots whose selection had to wait for their surface (kept in the traced order).
+  int64_t delayed() const { return delayed_; }
+
+ private:
+  int64_t delayed_ = 0;
+  size_t delayed_at_ = ~size_t{0};
 };
 
 // Emitter level (variants/emitter_level.cpp): the next shot under one lock, all of it alone.
@@ -184,14 +192,18 @@ class EmitterProtocol final : public SimProtocol {
       e.Then(p, kEnd, s);
       return;
     }
+    if (next_ < w_.shots.size() && delayed_at_ != next_) delayed_at_ = next_, ++delayed_;
     EndOrWait(e, p, next_ >= w_.shots.size() && active_ == 0, kNext);
   }
+  int64_t delayed() const { return delayed_; }
 
  private:
   const SimWorkload& w_;
   std::vector<char> shooting_;
   size_t next_ = 0;
   int active_ = 0;
+  int64_t delayed_ = 0;
+  size_t delayed_at_ = ~size_t{0};
 };
 
 // Element level (variants/element_level.cpp).
@@ -322,9 +334,11 @@ SimResult Simulate(const SimWorkload& w, int threads, const SimMachine& machine)
     TransferProtocol p(w, threads);
     parallel = engine.Run(p);
     r.transfers = p.transfers();
+    r.delayed_selections = p.delayed();
   } else if (w.variant == "emitter") {
     EmitterProtocol p(w);
     parallel = engine.Run(p);
+    r.delayed_selections = p.delayed();
     for (const SimShot& s : w.shots)
       for (const SimOp& op : s.body)
         r.transfers += op.kind == SimOpKind::kMark && op.mark == static_cast<uint8_t>(TraceKind::kTransfer) &&

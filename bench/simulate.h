@@ -33,6 +33,9 @@ struct SimResult {
   double seconds = 0;
   SimCounts counts;
   int64_t shots = 0, transfers = 0, splits = 0;
+  // Shots whose selection waited because their surface was still being shot (or, without
+  // lures, owed transfers): the traced order kept where the run would have chosen another.
+  int64_t delayed_selections = 0;
 };
 
 SimResult Simulate(const SimWorkload& workload, int threads, const SimMachine& machine);

@@ -21,7 +21,7 @@ const char* const kLeavesOut[] = {
     "refinement are replayed; a run on P processors would shoot in another order and refine "
     "another mesh",
     "emitter choice: the traced order is kept; a surface still being shot delays the next "
-    "selection where the run would choose another",
+    "selection where the run would choose another (counted: delayed_selections)",
     "lures: a receiver section whose lock is taken runs without it at its traced cost; the "
     "lure's copy and merge are not added",
     "element level: split transfers become 4P equal pieces (the run expands the "
@@ -213,7 +213,8 @@ int RunSimulateCommand(const SimulateArgs& a) {
                     {"shots", r.shots},
                     {"transfers", r.transfers},
                     {"lures_taken", r.counts.lures},
-                    {"split_transfers", r.splits}});
+                    {"split_transfers", r.splits},
+                    {"delayed_selections", r.delayed_selections}});
   }
   if (!base) base = simulate(1);  // speed-ups are against 1 simulated processor
   for (nlohmann::json& j : runs) {
