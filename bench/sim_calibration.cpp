@@ -2,7 +2,6 @@
 #include "bench/sim_calibration.h"
 
 #include <algorithm>
-#include <map>
 #include <tuple>
 #include <vector>
 
@@ -21,13 +20,13 @@ struct LockHold {
   uint8_t lock_class;
 };
 
-void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
-             SimCalibration& c) {
+void Measure(std::vector<LockHold> holds, SimCalibration& c) {
   std::sort(holds.begin(), holds.end(), [](const LockHold& x, const LockHold& y) {
     return std::tie(x.lock_class, x.mutex, x.mid) < std::tie(y.lock_class, y.mutex, y.mid);
   });
   std::array<double, kLockClasses> same{}, other{}, woke{}, quiet{};
   std::array<int64_t, kLockClasses> woke_n{}, quiet_n{};
+  std::vector<uint64_t> gaps;  // handoffs: a contended acquisition after the holder's release
   for (size_t i = 0; i < holds.size(); ++i) {
     const LockHold& h = holds[i];
     if (h.lock_class >= kLockClasses) continue;
@@ -41,6 +40,7 @@ void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
     if (i == 0) continue;
     const LockHold& prev = holds[i - 1];
     if (h.lock_class != prev.lock_class || h.mutex != prev.mutex) continue;
+    if (h.mid > h.start && prev.end >= h.start && prev.end <= h.mid) gaps.push_back(h.mid - prev.end);
     if (h.worker == prev.worker)
       same[h.lock_class] += static_cast<double>(h.hold), ++c.same_count[h.lock_class];
     else
@@ -56,17 +56,6 @@ void Measure(std::vector<LockHold> holds, const std::vector<TraceEvent>& events,
     c.after_quiet[k] = quiet_n[k] > 0 ? quiet[k] / quiet_n[k] : 0;
     if (woke_n[k] >= 20 && quiet_n[k] >= 20 && c.after_wake[k] > c.after_quiet[k])
       c.wake_cycles[k] = static_cast<uint64_t>(c.after_wake[k] - c.after_quiet[k]);
-  }
-  // Handoffs: a contended acquisition right after the previous holder's release.
-  std::map<std::pair<uint8_t, uint32_t>, std::vector<const TraceEvent*>> by_mutex;
-  for (const TraceEvent& e : events)
-    if (e.kind == TraceKind::kLock) by_mutex[{e.code, e.a}].push_back(&e);
-  std::vector<uint64_t> gaps;
-  for (auto& [key, v] : by_mutex) {
-    std::sort(v.begin(), v.end(), [](const TraceEvent* x, const TraceEvent* y) { return x->mid < y->mid; });
-    for (size_t i = 1; i < v.size(); ++i)
-      if (v[i]->mid > v[i]->start && v[i - 1]->end >= v[i]->start && v[i - 1]->end <= v[i]->mid)
-        gaps.push_back(v[i]->mid - v[i - 1]->end);
   }
   c.handoffs = static_cast<int64_t>(gaps.size());
   // Too few to be a latency rather than an accident of two events.
@@ -135,7 +124,7 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
     const std::vector<uint64_t> per_worker = EventsPerWorker(trace);
     if (per_worker.size() < 2)
       throw SimTraceError("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
-    Measure(Holds(trace), trace.events, c);
+    Measure(Holds(trace), c);
     MeasureWakeups(trace, c);
     c.scene = trace.header.value("scene", "");
     c.patches = trace.header.value("patches", 0);

@@ -86,11 +86,9 @@ void SimEngine::NotifyAll(int proc, int condition) {
   }
 }
 
-SimEngine::Mutex& SimEngine::MutexFor(uint32_t id, uint8_t c) {
-  if (c >= mutexes_.size()) mutexes_.resize(c + 1);
-  std::vector<Mutex>& v = mutexes_[c];
-  if (id >= v.size()) v.resize(id + 1);
-  return v[id];
+SimEngine::Mutex& SimEngine::MutexFor(uint32_t id) {
+  if (id >= mutexes_.size()) mutexes_.resize(id + 1);
+  return mutexes_[id];
 }
 
 uint64_t SimEngine::Migration(Mutex& m, int proc, uint8_t c) {
@@ -103,7 +101,7 @@ uint64_t SimEngine::Migration(Mutex& m, int proc, uint8_t c) {
 }
 
 int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive, bool retry) {
-  Mutex& m = MutexFor(op.mutex, op.lock_class);
+  Mutex& m = MutexFor(op.mutex);
   Proc& p = procs_[proc];
   if (m.owner < 0) {
     m.owner = proc;
@@ -115,7 +113,7 @@ int SimEngine::DoAcquire(int proc, const SimOp& op, bool receive, bool retry) {
   if (m.owner == proc) throw std::logic_error("simulate: a processor re-acquires its own lock");
   // The receive protocol's try_lock (traced as one) failed: a lure, no wait.
   if (receive && lures_ && op.mark == 1 && op.lock_class == static_cast<uint8_t>(LockClass::kReceiver)) {
-    p.lured.push_back(op.mutex);  // the receive protocol's try_lock failed: a lure
+    p.lured.push_back(op.mutex);
     ++counts_.lures;
     return 1;
   }
@@ -135,7 +133,7 @@ uint64_t SimEngine::DoRelease(int proc, const SimOp& op) {
       return 0;
     }
   }
-  Mutex& m = MutexFor(op.mutex, op.lock_class);
+  Mutex& m = MutexFor(op.mutex);
   if (m.owner != proc) throw std::logic_error("simulate: a release of a lock not held");
   m.owner = -1;
   if (m.waiters.empty()) return 0;

@@ -111,13 +111,13 @@ class SimEngine {
   uint64_t Migration(Mutex& m, int proc, uint8_t c);
   // The cycles the release cost the releaser (waking a waiter).
   uint64_t DoRelease(int proc, const SimOp& op);
-  Mutex& MutexFor(uint32_t id, uint8_t c);
+  Mutex& MutexFor(uint32_t id);
   void Ready(int proc) { ready_.push({procs_[proc].now, proc}); }
 
   std::vector<Proc> procs_;
   SimMachine machine_;
   bool lures_;
-  std::vector<std::vector<Mutex>> mutexes_;  // by class, by number
+  std::vector<Mutex> mutexes_;  // by number (the workload numbers them densely, across classes)
   std::vector<std::vector<int>> conditions_;
   std::vector<std::vector<int>> barriers_;
   std::priority_queue<std::pair<uint64_t, int>, std::vector<std::pair<uint64_t, int>>,

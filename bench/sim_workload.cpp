@@ -58,11 +58,9 @@ void Check(const TraceEvent& e, size_t index, int patches) {
 }
 
 template <class Emit>
-Span MakeTimeline(const TraceEvent* ev, size_t n, size_t first_index, int patches,
-                  MutexNumbers& number, Emit&& emit) {
+Span MakeTimeline(const TraceEvent* ev, size_t n, MutexNumbers& number, Emit&& emit) {
   Span line;
   if (n == 0) return line;
-  for (size_t i = 0; i < n; ++i) Check(ev[i], first_index + i, patches);
   const OwnClock own(ev, n);
   // Points (an event's start or end): releases before marks before acquisitions at one
   // instant. 16 bytes each: a trace can hold tens of millions of events.
@@ -145,8 +143,6 @@ bool IsMark(const SimOp& op, TraceKind kind) {
 struct Piece {
   bool section = false;
   SimOps ops;  // without the section's own acquire and release
-  int shot_begin = -1;  // the emitter selected in it (a shot mark, code 0)
-  uint64_t shot_at = 0;
   // Every selection in it, (emitter, raw TSC, index in ops): without lures one section can
   // select again when the first shot's transfers may not be taken yet.
   std::vector<std::tuple<int, uint64_t, size_t>> shots;
@@ -181,7 +177,6 @@ class PieceCutter {
     if (op.kind == SimOpKind::kAcquire) p.nested = true;
     if (IsMark(op, TraceKind::kShot)) {
       if (op.code == 0) p.shots.push_back({static_cast<int>(op.mutex), op.cycles, p.ops.size()});
-      if (op.code == 0 && p.shot_begin < 0) p.shot_begin = static_cast<int>(op.mutex), p.shot_at = op.cycles;
       if (op.code == 1 && p.finish < 0) p.finish = static_cast<int>(op.mutex), p.finish_at = op.cycles;
     } else if (IsMark(op, TraceKind::kTransfer) && op.code == 0 && p.transfer_emitter < 0) {
       p.transfer_emitter = static_cast<int>(op.mutex), p.transfer_receiver = static_cast<int>(op.b);
@@ -251,7 +246,7 @@ void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
     for (size_t i = 0; i < list.size(); ++i) {
       Piece& p = list[i];
       if (p.section) {
-        if (p.shot_begin >= 0) {
+        if (!p.shots.empty()) {
           // Each selection's share of the section: from its mark to the next one's.
           for (size_t k = 0; k + 1 < p.shots.size(); ++k) {
             const auto& [emitter, at, from] = p.shots[k];
@@ -438,7 +433,8 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     if (w.traced_threads != static_cast<int>(per_worker.size()))
       throw Bad("the header says " + std::to_string(w.traced_threads) + " threads and " +
                 std::to_string(per_worker.size()) + " workers");
-    // Exclusive holds, as the calibration measures them.
+    // Every event checked, once, before anything indexes by its fields; the exclusive holds,
+    // as the calibration measures them.
     std::array<double, kLockClasses> held{};
     for (size_t k = 0, at = 0; k < per_worker.size(); at += per_worker[k], ++k) {
       const TraceEvent* ev = trace.events.data() + at;
@@ -457,11 +453,11 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     for (uint64_t k : per_worker) {
       Span span;
       if (w.variant == "element") {
-        span = MakeTimeline(trace.events.data() + at, k, at, w.patches, numbers,
+        span = MakeTimeline(trace.events.data() + at, k, numbers,
                             [&](const SimOp& op) { element_line.push_back(op); });
       } else {
         PieceCutter cut;
-        span = MakeTimeline(trace.events.data() + at, k, at, w.patches, numbers,
+        span = MakeTimeline(trace.events.data() + at, k, numbers,
                             [&](const SimOp& op) { cut.Add(op); });
         pieces.push_back(cut.Take());
       }
