@@ -21,6 +21,13 @@ constexpr double kQuickShare = 0.1;
 // The emitter's detail may misplace at most this share of what a link carries (see Refine).
 constexpr double kDetailShare = 1e-4;
 
+// A quick near link that takes more than this share of its emitter element's light (at
+// some node, either way round) has its power integrated adaptively (PairSamples::large_share).
+// Walls sharing an edge take 0.4-0.5 at the nodes next to it: in closed boxes of reflectance
+// 0.99 at epsilon 1, 0.1-0.3 give the same balance, 0.4 lets the cube gain 0.19 % (0.2:
+// 3e-5) and 0.5 the box 1 x 1 x 3 23 % (as before; 0.2: 1.4 %).
+constexpr double kLargeShare = 0.2;
+
 // Expected share of a pair's transport lost to a shadow (or light) that all m rays of an
 // unbiased first look miss: a blocked share q escapes m independent rays with probability
 // (1 - q)^m, so the expected error is at most max_q q (1 - q)^m = (1 / (m + 1)) (m / (m + 1))^m
@@ -212,6 +219,9 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
     double vis[kMaxPoints];
     std::fill(vis, vis + ps.P, clear);
     ++ctx_.counters.quick_links;
+    // Taking a large share of the emitter's light, its power is integrated adaptively (Gather).
+    ps.large_share = ps.near && std::max(ps.fr.area / ps.fe.area * ps.side_fmax[0],
+                                         ps.side_fmax[1]) > kLargeShare;
     if (plan_tasks_ != nullptr) {
       plan_tasks_->push_back({r, e});
       return true;

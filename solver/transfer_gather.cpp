@@ -16,6 +16,14 @@ namespace {
 // of the same shape along the contact, and those errors add up over a closed scene.
 constexpr double kNearShare = 1e-4;
 constexpr int kMaxNearDepth = 4;
+// A quick link with a large share (PairSamples::large_share): its whole transport is below a
+// tenth of the threshold, so only the sum of the rules' errors over many such links matters.
+// Two levels to 1e-3 take the energy a closed box 1 x 1 x 3 gains at epsilon 1 (every link
+// quick) from 3.4-4.3 % to at most 1.0 % at reflectance 0.95, from 23 % to 1.4 % at 0.99
+// (order 1; one level: 1.8 %, 3e-3 or 1e-2 instead of 1e-3: up to 4 %), for 4-6 % more
+// time on office-room, the SPLASH room and the Cornell box.
+constexpr double kQuickNearShare = 1e-3;
+constexpr int kQuickNearDepth = 2;
 
 // A sub-domain of an element's reference domain: point = o + u a + v b for (u, v) in the
 // reference square or triangle; `share` of the reference measure.
@@ -54,7 +62,7 @@ void RuleOnCell(const RuleTable& t, const QuadCell& c, F& f, double* out) {
 // disagree by more than tol (summed over channels), each child is refined with half of it.
 template <typename F>
 void Adaptive(Shape shape, const RuleTable& t, F& f, const QuadCell& c, const double* coarse,
-              double tol, int depth, double* out) {
+              double tol, int depth, int max_depth, double* out) {
   QuadCell kids[kChildren];
   ChildCells(shape, c, kids);
   double fine[kChildren][kChannels], sum[kChannels] = {0, 0, 0};
@@ -64,11 +72,12 @@ void Adaptive(Shape shape, const RuleTable& t, F& f, const QuadCell& c, const do
   }
   double diff = 0;
   for (int ch = 0; ch < kChannels; ++ch) diff += std::fabs(sum[ch] - coarse[ch]);
-  if (diff <= tol || depth >= kMaxNearDepth) {
+  if (diff <= tol || depth >= max_depth) {
     for (int ch = 0; ch < kChannels; ++ch) out[ch] += sum[ch];
     return;
   }
-  for (int k = 0; k < kChildren; ++k) Adaptive(shape, t, f, kids[k], fine[k], 0.5 * tol, depth + 1, out);
+  for (int k = 0; k < kChildren; ++k)
+    Adaptive(shape, t, f, kids[k], fine[k], 0.5 * tol, depth + 1, max_depth, out);
 }
 
 }  // namespace
@@ -192,7 +201,14 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
         for (int i = 0; i < nr; ++i) proj[c][i] += w * dbq[q][c] * j[i];
     }
   }
-  if (ps.near && !quick && !partial) RefineNearPower(ps, vis, dbq, proj);
+  if (ps.near && !partial && !quick) {
+    RefineNearPower(ps, vis, dbq, dbq[0], kNearShare, kMaxNearDepth, proj);
+  } else if (ps.near && !partial && ps.large_share) {
+    // On the node rule's side, and as it took it: over the receiver, the emitter's mean.
+    double mean[kChannels];
+    for (int c = 0; c < kChannels; ++c) mean[c] = te.psi[0][0] * ps.ue[c * ne] * inv_sqrt_ae;
+    RefineNearPower(ps, vis, dbq, mean, kQuickNearShare, kQuickNearDepth, proj);
+  }
   float* gather = lr_.Gather(ps.r);
   for (int c = 0; c < kChannels; ++c) {
     ctx_.incident[c] += proj[c][0] * sqrt_ar;  // phi_0 = 1 / sqrt(A_r)
@@ -207,8 +223,8 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
 namespace hrad {
 
 void TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis,
-                                     const double (*dbq)[kChannels],
-                                     double (*proj)[kMaxBasis]) const {
+                                     const double (*dbq)[kChannels], const double* db_const,
+                                     double share, int max_depth, double (*proj)[kMaxBasis]) const {
   // Only where visibility is the same for the whole pair: a partial link is refined until
   // its whole transport is below the threshold, and its visibility is known at nodes only.
   for (int p = 1; p < ps.P; ++p)
@@ -220,20 +236,20 @@ void TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis,
   double coarse[kChannels], out[kChannels] = {0, 0, 0};
   double tol = 0;
   if (ps.outer_on_receiver) {
-    // proj_0 = sqrt(A_r) v dB integral over r of FF(x -> e), dB constant over e.
+    // proj_0 = sqrt(A_r) v dB integral over r of FF(x -> e), dB constant over e (db_const).
     Vec3 corners[4];
     const int nc = ElementCorners(ps.ge->shape, ps.fe, corners);
     auto f = [&](double s, double t, double* val) {
       const double ff =
           PointPolygonFormFactor(ps.fr.Point(s, t), gr_.normal, corners, nc, ps.ge->normal);
-      for (int c = 0; c < kChannels; ++c) val[c] = ff * dbq[0][c];
+      for (int c = 0; c < kChannels; ++c) val[c] = ff * db_const[c];
     };
     for (int c = 0; c < kChannels; ++c) {
       coarse[c] = 0;
-      for (int p = 0; p < ps.P; ++p) coarse[c] += tr_.points[p].w * ps.form[0][p] * dbq[0][c];
-      tol += kNearShare * std::fabs(coarse[c]);
+      for (int p = 0; p < ps.P; ++p) coarse[c] += tr_.points[p].w * ps.form[0][p] * db_const[c];
+      tol += share * std::fabs(coarse[c]);
     }
-    Adaptive(gr_.shape, tr_, f, whole, coarse, tol, 1, out);
+    Adaptive(gr_.shape, tr_, f, whole, coarse, tol, 1, max_depth, out);
     for (int c = 0; c < kChannels; ++c) proj[c][0] = sqrt_ar * v * tr_.psi[0][0] * out[c];
     return;
   }
@@ -256,9 +272,9 @@ void TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis,
   for (int c = 0; c < kChannels; ++c) {
     coarse[c] = 0;
     for (int q = 0; q < ps.Q; ++q) coarse[c] += ps.te->points[q].w * ps.form[1][q] * dbq[q][c];
-    tol += kNearShare * std::fabs(coarse[c]);
+    tol += share * std::fabs(coarse[c]);
   }
-  Adaptive(ps.ge->shape, *ps.te, f, whole, coarse, tol, 1, out);
+  Adaptive(ps.ge->shape, *ps.te, f, whole, coarse, tol, 1, max_depth, out);
   for (int c = 0; c < kChannels; ++c) proj[c][0] = ps.fe.area * v / sqrt_ar * tr_.psi[0][0] * out[c];
 }
 

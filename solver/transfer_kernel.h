@@ -71,6 +71,10 @@ struct PairSamples {
   // equal values at symmetric nodes, which no residual at the nodes alone would see.
   static constexpr int kTests = 5;
   bool near = false;
+  // A quick near link that takes a large share of its emitter element's light (next to a
+  // shared edge or across a narrow gap): its form factors vary across the outer element so
+  // that the node rule's error, of one sign on every such link, adds up over a closed scene.
+  bool large_share = false;
   bool outer_on_receiver = true;
   bool side_sampled[2] = {false, false};
   double form[2][kMaxPoints];
@@ -160,11 +164,17 @@ class TransferKernel {
              double err_emitter, Side side = Side::kChoose);
   // Gathers with the given per-node visibility, or (null) its own estimate.
   // `quick`: the link's whole transport is a small share of the threshold; near-field
-  // detail of the polynomials is not worth resolving (the mean over each element is used).
+  // detail of the polynomials is not worth resolving (the mean over each element is used),
+  // but the power of one that takes a large share of its emitter's light still is, to a
+  // looser tolerance (PairSamples::large_share).
   void Gather(int emitter, PairSamples& ps, const double* given_vis = nullptr, bool quick = false);
   // The power moment of a near link (proj[c][0]) by adaptive quadrature of the outer
   // integral, replacing the node rule's; where visibility is uniform over the pair.
+  // On the side the node rule took (outer_on_receiver); over the receiver, the emitter's
+  // light is taken as db_const. `share`: the adaptive rule's relative tolerance;
+  // `max_depth`: its deepest level.
   void RefineNearPower(const PairSamples& ps, const double* vis, const double (*dbq)[kChannels],
+                       const double* db_const, double share, int max_depth,
                        double (*proj)[kMaxBasis]) const;
   // Visibility at the nodes of one side (0 receiver, 1 emitter) of a partial pair, from
   // jittered rays to the other element.

@@ -140,7 +140,7 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
   const PatchGeometry& ge = *ps.ge;
   uint64_t h = HashElement(HashElement(receiver_ * salt + emitter, *ps.e), *ps.r);
   Segment segs[16];
-  double w[16];
+  double w[16], gk[16];
   int m = 0;
   // Stratified in s on the receiver and in t on the emitter, the emitter's strata in an
   // order drawn per pair (a Latin hypercube): a fixed order would sample a lattice in those
@@ -165,18 +165,25 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
     if (ge.shape == Shape::kTriangle && u + v > 1) u = 1 - u, v = 1 - v;
     const Vec3 x = ps.fr.Point(s, t), y = ps.fe.Point(u, v);
     const double g = PointKernel(x, gr_.normal, y, ge.normal, s_.r2_min_);
-    if (g > 0) segs[m] = {x, y}, w[m++] = g * EmitterWeight(ps, u, v);
+    if (g > 0) segs[m] = {x, y}, gk[m] = g, w[m++] = g * EmitterWeight(ps, u, v);
   }
   if (m == 0) return 1.0;  // no facing sample pair: the analytic part decides
   uint8_t hit[16];
   s_.visibility_->Occluded(std::span<const Segment>(segs, m), receiver_, emitter, hit);
   ctx_.counters.rays += m;
   // Weighted as the transport is, by the kernel (near a contact the nearest pairs carry it)
-  // and by the emitter's unshot radiosity (see DenseVisibility).
+  // and by the emitter's unshot radiosity (see DenseVisibility). Where the emitter's
+  // polynomial is not positive at any sample (a shadowed part of a wall whose pushed light
+  // dips below zero there), the kernel alone weighs: taking that as "all clear" gave a
+  // link its whole unoccluded transport though every ray was blocked (a floor triangle into
+  // the Cornell tall block's front, +17.5 % on the face in some shooting orders).
   double total = 0, clear = 0;
+  for (int k = 0; k < m; ++k) total += w[k];
+  const double* weight = total > 0 ? w : gk;
+  total = 0;
   for (int k = 0; k < m; ++k) {
-    total += w[k];
-    if (!hit[k]) clear += w[k];
+    total += weight[k];
+    if (!hit[k]) clear += weight[k];
   }
   return clear == total ? 1.0 : clear / total;
 }

@@ -66,6 +66,29 @@ INSTANTIATE_TEST_SUITE_P(
       return name + "_order" + std::to_string(std::get<1>(p.param));
     });
 
+// At epsilon 1 every link is quick (no oracle), so the node rule integrates each wall's light
+// into its neighbours; next to a shared edge its error has one sign on every link, and at
+// high reflectance it adds up. Before: the elongated box gained 3.4-4.3 % at reflectance
+// 0.95 and order 2 (by shooting order), 23 % at 0.99 and order 1, 5-6 % at 0.99 and order 3.
+// Now a quick link taking a large share of its emitter's light is integrated adaptively.
+TEST(ClosedScenes, CoarsestToleranceGainsNoEnergyInAnyShootingOrder) {
+  for (const char* spec : {"furnace:reflectance=0.95,length=3", "furnace:reflectance=0.99,length=3",
+                           "furnace:reflectance=0.99"})
+    for (int order = 1; order <= 3; ++order)
+      for (int seed = 0; seed <= 2; ++seed) {
+        SolveOptions o;
+        o.order = order;
+        o.epsilon = 1;
+        o.convergence = 0.99999;
+        o.order_seed = seed;
+        const auto r = testing::Solve(MakeBuiltinScene(spec), o);
+        // Measured after: at most 1.39 % at reflectance 0.99 (the emitters' light taken as its
+        // mean over each wall, as the quick node rule takes it), 1.02 % at 0.95.
+        const double limit = std::string(spec).find("0.99") != std::string::npos ? 0.02 : 0.015;
+        EXPECT_LE(Gain(r.energy), limit) << spec << " order " << order << " seed " << seed;
+      }
+}
+
 // With an occluder, visibility is estimated from rays: unbiased, but each partly blocked
 // link carries its estimate's noise, so the balance is met to what that noise allows
 // (measured: within 7.5e-4 at epsilon 1e-3, 2.5e-4 at 1e-4), not to float rounding.

@@ -495,13 +495,16 @@ TEST(OfficeScenes, DefaultFloorsAreClosed) {
 
 // A furnished room (many touching faces) keeps its energy at order 2 (effects forced on,
 // so black surfaces' absorption counts too), and receiver culling does not change the
-// answer: the same scene with culling off agrees in total and surface by surface.
+// answer: the same scene with culling off agrees in total and surface by surface. At
+// convergence 0.99 what is left unshot decides too: culling moves the order of the last
+// shots, and a drawer front that shot before convergence in one run and not in the other
+// put its handle's top 10.7 % apart (0.6487 and 0.5860; at 0.999: 0.65442 in both).
 TEST(OfficeScenes, FurnishedSolveLosesNoEnergyAndCullingChangesNothing) {
   const Scene s = MakeBuiltinScene(
       "office-floor:rooms=2,seed=5,furnished=1,clutter=0,bay=2.6,depth=3.2,tile=100,"
       "floor_tile=100,panel=100");
   SolveOptions options;
-  options.convergence = 0.99;
+  options.convergence = 0.999;
   options.epsilon = 1e-3;
   options.order = 2;
   options.force_all_effects = true;
@@ -525,7 +528,7 @@ TEST(OfficeScenes, FurnishedSolveLosesNoEnergyAndCullingChangesNothing) {
     EXPECT_NEAR(a[i].radiosity[0], b[i].radiosity[0], 0.05 * b[i].radiosity[0]) << a[i].name;
   }
   EXPECT_NEAR(ta, tb, 1e-3 * tb);
-  EXPECT_GE(within, 0.99 * compared);  // measured: 99.9 % within 1 %, worst 2.8 %
+  EXPECT_GE(within, 0.99 * compared);  // measured: 99.4 % within 1 %, worst 2.5 %
 }
 
 TEST(OfficeScenes, CameraLooksAtADeskFromInsideAnOffice) {

@@ -284,5 +284,35 @@ TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
                                  });
 }
 
+// The Cornell box at order 3 on its fixed mesh: the tall block's front took 0.1601 in ten
+// of sixteen shooting orders and 0.1882 (+17.5 %) in six. A floor triangle's quick link into
+// it weighs its few rays by the floor's pushed light, which in some orders is not positive
+// at any of them; every ray was blocked, and the link took its whole unoccluded transport as
+// clear. Now the kernel alone weighs such rays.
+TEST(ShootingOrder, CornellOrder3FixedMeshAgreesAcrossOrders) {
+  SolveOptions o;
+  o.order = 3;
+  o.epsilon = 1;
+  o.convergence = 0.99999;
+  const auto paper = testing::Solve(MakeBuiltinScene("cornell"), o);
+  for (int seed = 1; seed <= 8; ++seed) {  // seeds 4 and 5 were among the six
+    o.order_seed = seed;
+    const auto other = testing::Solve(MakeBuiltinScene("cornell"), o);
+    EXPECT_EQ(other.stats.elements, paper.stats.elements);
+    // Measured after: every surface within 1.2 % over seeds 0-7 (the dim short block's
+    // right face, blue), the tall block's front within 0.1 %.
+    testing::ExpectFixedMeshAgrees(
+        other.surfaces, paper.surfaces, 0.02,
+        [&](bool ok, const std::string& name, int c, double got, double want) {
+          EXPECT_TRUE(ok) << name << " channel " << c << ", seed " << seed << ": " << got
+                          << " against " << want;
+        });
+    EXPECT_NEAR(other.Get("tall-block.front").radiosity[0],
+                paper.Get("tall-block.front").radiosity[0],
+                0.01 * paper.Get("tall-block.front").radiosity[0])
+        << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace hrad
