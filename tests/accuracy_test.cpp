@@ -61,16 +61,12 @@ TEST(PointwiseL1, KnownAnswer) {
 
 using hrad::testing::CommandRun;
 using hrad::testing::Hrad;
+using hrad::testing::ReadJson;
 
 fs::path FreshDir(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("hrad_accuracy_test_" + name);
   fs::remove_all(d);
   return d;
-}
-
-nlohmann::json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 TEST(AccuracyCommand, ExactSceneErrorFallsWithEpsilon) {

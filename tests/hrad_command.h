@@ -1,10 +1,13 @@
 // Runs the built `hrad` binary (HRAD_BINARY, set by tests/CMakeLists.txt) with arguments, for
-// the end-to-end tests: exit status and everything it printed.
+// the end-to-end tests: exit status and everything it printed; and reads the JSON it wrote.
 #pragma once
 
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace hrad::testing {
@@ -24,6 +27,12 @@ inline CommandRun Hrad(const std::string& args, const std::string& env = "") {
   while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A JSON file the command wrote (throws nlohmann's parse_error on a cut or empty one).
+inline nlohmann::json ReadJson(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
 }
 
 }  // namespace hrad::testing

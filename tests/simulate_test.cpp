@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::CommandRun;
 using testing::Hrad;
+using testing::ReadJson;
 
 constexpr double kHz = 1e9;
 
@@ -314,13 +315,6 @@ void WriteTraceFile(const Trace& t, const fs::path& path) {
   out << "HRADTRACE 1\n" << t.header.dump() << "\n";
   out.write(reinterpret_cast<const char*>(t.events.data()),
             static_cast<std::streamsize>(t.events.size() * sizeof(TraceEvent)));
-}
-
-json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return json::parse(s.str());
 }
 
 fs::path TempDir(const std::string& name) {

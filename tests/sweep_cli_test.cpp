@@ -22,6 +22,7 @@ using nlohmann::json;
 
 using hrad::testing::CommandRun;
 using hrad::testing::Hrad;
+using hrad::testing::ReadJson;
 
 fs::path Dir() {
   const fs::path d = fs::path(::testing::TempDir()) / "hrad_sweep_cli_test";
@@ -33,13 +34,6 @@ std::string Write(const std::string& name, const std::string& text) {
   const fs::path p = Dir() / name;
   std::ofstream(p) << text;
   return p.string();
-}
-
-json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return json::parse(s.str());
 }
 
 // run id -> started_at, for every run file.

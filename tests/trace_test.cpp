@@ -22,13 +22,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::CommandRun;
 using testing::Hrad;
-
-json ReadJson(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return json::parse(s.str());
-}
+using testing::ReadJson;
 
 struct Case {
   const char* name;
