@@ -204,8 +204,8 @@ std::string Check(const Draw& d, const nlohmann::json& run, const nlohmann::json
 }
 
 // The sequential solver is itself order-sensitive (README, "Known problems"): a result that
-// one of kOrderSeeds reordered sequential solves reaches too is the core's, not the
-// variant's. True if `run` lies within the envelope of `seeds` (energy created at most
+// one of kOrderSeeds reordered sequential solves reaches too (or the sequential solve run to
+// the convergence the run reached) is the core's, not the variant's. True if `run` lies within the envelope of `seeds` (energy created at most
 // theirs + 1e-3; on the fixed mesh every surface with 1e-3 of a channel's power within
 // [min - 2 %, max + 2 %] of theirs).
 constexpr int kOrderSeeds = 8;
@@ -304,16 +304,31 @@ int RunStressCommand(const StressArgs& args) {
       if (kind == "energy_gained" || kind == "disagreement") {
         // Does the sequential solver, reordered, get there too?
         std::vector<nlohmann::json> seeds{ReadJson(it->second)};
-        for (int seed = 1; seed <= kOrderSeeds; ++seed) {
+        bool all = true;
+        for (int seed = 1; seed <= kOrderSeeds && all; ++seed) {
           const std::string seed_json = (dir / ("order-" + std::to_string(seed) + ".json")).string();
-          if (!RunChild(SolveArgv(hrad, d, true, seed_json, seed), args.timeout).ok()) break;
-          seeds.push_back(ReadJson(seed_json));
+          all = RunChild(SolveArgv(hrad, d, true, seed_json, seed), args.timeout).ok();
+          if (all) seeds.push_back(ReadJson(seed_json));
         }
-        if (seeds.size() == kOrderSeeds + 1 && WithinOrderings(d, result, seeds)) {
+        // Concurrent shots overshoot the target: a run that went further than the sequential
+        // solve is compared with the sequential solve that goes as far too (hairline at
+        // convergence 0.9: the sequential solve stops at 0.910 after 4 shots, creating
+        // nothing; 9 threads reached 0.946-0.971 in 5-6 shots, and the sequential solve's
+        // sixth shot creates 0.29 %, as the run did).
+        const double reached = result["stats"]["convergence"].get<double>();
+        if (all && reached > seeds[0]["stats"]["convergence"].get<double>()) {
+          Draw further = d;
+          further.convergence = reached;
+          const std::string further_json = (dir / "further.json").string();
+          all = RunChild(SolveArgv(hrad, further, true, further_json), args.timeout).ok();
+          if (all) seeds.push_back(ReadJson(further_json));
+        }
+        if (all && WithinOrderings(d, result, seeds)) {
           ++order_dependent;
           if (!args.quiet) {
             std::fprintf(stderr, "stress: run %d is order-dependent, not a failure (%s; the "
-                                 "sequential solver reordered gets there too): %s\n",
+                                 "sequential solver reordered, or run as far, gets there "
+                                 "too): %s\n",
                          k, why.c_str(), QuotedCommand(argv).c_str());
           }
           kind.clear();
