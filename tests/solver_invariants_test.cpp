@@ -299,8 +299,8 @@ TEST(ShootingOrder, CornellOrder3FixedMeshAgreesAcrossOrders) {
     o.order_seed = seed;
     const auto other = testing::Solve(MakeBuiltinScene("cornell"), o);
     EXPECT_EQ(other.stats.elements, paper.stats.elements);
-    // Measured after: every surface within 1.2 % over seeds 0-7 (the dim short block's
-    // right face, blue), the tall block's front within 0.1 %.
+    // Measured after: every surface within 0.8 % over seeds 0-8 (the short block's left
+    // face, green), the tall block's front within 0.1 %.
     testing::ExpectFixedMeshAgrees(
         other.surfaces, paper.surfaces, 0.02,
         [&](bool ok, const std::string& name, int c, double got, double want) {
