@@ -49,11 +49,9 @@ namespace fs = std::filesystem;
 // so MGF scenes come out as bright as the reference translator makes them.
 constexpr double kWhiteEfficacy = 179.0;
 
-// Bounds on what one file can make, so that a runaway xf array or include fails, not hangs.
-constexpr size_t kMaxInstances = 100000;    // copies made by the xf stack in effect
-constexpr size_t kMaxCopyWork = 100000000;  // transform copies computed, in all
-constexpr size_t kMaxSurfaces = 5000000;    // surfaces in the scene
-constexpr int kMaxIncludes = 100000;        // files read, in all
+// Bounds on what one file can make, so that a runaway include fails, not hangs (those on
+// copies and surfaces are MgfLimits).
+constexpr int kMaxIncludes = 100000;  // files read, in all
 
 // --- Contexts --------------------------------------------------------------------------
 
@@ -77,7 +75,7 @@ struct MgfMaterial {
 
 class MgfReader {
  public:
-  explicit MgfReader(const std::string& name) : builder_(name) {
+  MgfReader(const std::string& name, const MgfLimits& limits) : builder_(name), limits_(limits) {
     vertex_ = &unnamed_vertex_;
     colour_ = &unnamed_colour_;
     material_ = &unnamed_material_;
@@ -191,7 +189,7 @@ class MgfReader {
     int array = 0;  // N after "-a N"
     const auto close_segment = [&] {
       if (array > 0) {
-        if (copies.size() * array > kMaxInstances) Fail(e, 0, TooManyCopies());
+        if (copies.size() * array > limits_.max_instances) Fail(e, 0, TooManyCopies());
         CountCopies(e.At(0), copies.size() * array);
         std::vector<Affine> next;
         for (const Affine& c : copies) {
@@ -253,21 +251,21 @@ class MgfReader {
   }
 
   std::string TooManyCopies() const {
-    return "xf arrays make more than " + std::to_string(kMaxInstances) + " copies";
+    return "xf arrays make more than " + std::to_string(limits_.max_instances) + " copies";
   }
 
   // Bounds the work of many transforms, each cheap, under a large array.
   void CountCopies(const SourceLoc& at, size_t n) {
     copy_work_ += n;
-    if (copy_work_ > kMaxCopyWork) {
-      throw SceneError(
-          at, "xf: transforms make more than " + std::to_string(kMaxCopyWork) + " copies in all");
+    if (copy_work_ > limits_.max_copy_work) {
+      throw SceneError(at, "xf: transforms make more than " +
+                               std::to_string(limits_.max_copy_work) + " copies in all");
     }
   }
 
   // Enters a transform context: its copies, each placed by every copy of the one enclosing.
   void PushTransform(const std::vector<Affine>& local, const SourceLoc& at) {
-    if (Copies().size() * local.size() > kMaxInstances) {
+    if (Copies().size() * local.size() > limits_.max_instances) {
       throw SceneError(at, "xf: " + TooManyCopies());
     }
     CountCopies(at, Copies().size() * local.size());
@@ -421,10 +419,10 @@ class MgfReader {
 
   // --- Geometry ----------------------------------------------------------------------
 
-  // Fails at once if `pieces` more polygons, in every copy, would pass kMaxSurfaces.
+  // Fails at once if `pieces` more polygons, in every copy, would pass the surface limit.
   void Budget(const Entity& e, size_t pieces) const {
-    if (surface_count_ + pieces * Copies().size() <= kMaxSurfaces) return;
-    Fail(e, 0, "would make more than " + std::to_string(kMaxSurfaces) + " surfaces");
+    if (surface_count_ + pieces * Copies().size() <= limits_.max_surfaces) return;
+    Fail(e, 0, "would make more than " + std::to_string(limits_.max_surfaces) + " surfaces");
   }
 
   // f: the vertices in order, seams (a vertex named twice) cutting holes.
@@ -668,13 +666,16 @@ class MgfReader {
   std::unordered_set<std::string> names_;
   size_t surface_count_ = 0;
   DuplicateFaces duplicates_;
+  MgfLimits limits_;
 };
 
 }  // namespace
 
-Scene LoadSceneMgf(const std::string& path) {
+Scene LoadSceneMgf(const std::string& path, const MgfLimits& limits) {
   const std::string stem = fs::path(path).stem().string();
-  return MgfReader(stem.empty() ? "scene" : stem).Read(path);
+  return MgfReader(stem.empty() ? "scene" : stem, limits).Read(path);
 }
+
+Scene LoadSceneMgf(const std::string& path) { return LoadSceneMgf(path, MgfLimits{}); }
 
 }  // namespace hrad

@@ -2,6 +2,7 @@
 // simulation) files.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "scenes/mgf_primitives.h"
@@ -33,5 +34,17 @@ inline constexpr int kMgfMaxIncludeDepth = 16;
 // an undefined vertex, colour or material, an unbalanced xf, an include that is missing or
 // too deep, and for anything SceneBuilder rejects.
 Scene LoadSceneMgf(const std::string& path);
+
+// Bounds on what one file can make, so that a runaway xf array fails, located, and does not
+// take the machine: copies made by the xf stack in effect, transform copies computed in
+// all, surfaces in the scene.
+struct MgfLimits {
+  size_t max_instances = 100000;
+  size_t max_copy_work = 100000000;
+  size_t max_surfaces = 5000000;
+};
+// The same under other bounds (the fuzz target's are lower: a 526-byte file of nested
+// `xf -a` arrays makes 20,000 copies of each face, over 10 s under the sanitizers).
+Scene LoadSceneMgf(const std::string& path, const MgfLimits& limits);
 
 }  // namespace hrad

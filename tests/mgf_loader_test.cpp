@@ -414,6 +414,26 @@ TEST(MgfLoader, BadTransform) {
   EXPECT_MGF_ERROR(kTriangle + "xf -a 1000 -a 1000 -t 1 0 0\n", 7, {"more than 100000 copies"});
 }
 
+// The bounds are an option (the fuzz target loads with lower ones): the same nested arrays
+// load under the defaults and are refused, located, under lower bounds.
+TEST(MgfLoader, CopyBoundsAreAnOption) {
+  const std::string text = kTriangle + "xf -a 20 -t 2 0 0\nxf -a 20 -t 0 0 2\nf p q r\nxf\nxf\n";
+  EXPECT_EQ(Load(text).surfaces.size(), 400u);
+  const std::string path = Write("bounded.mgf", text);
+  try {
+    LoadSceneMgf(path, MgfLimits{100, 1000000, 50000});
+    ADD_FAILURE() << "400 copies loaded under a bound of 100";
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bounded.mgf:8:1: xf: xf arrays make more than 100 copies"));
+  }
+  try {
+    LoadSceneMgf(path, MgfLimits{1000, 1000000, 300});
+    ADD_FAILURE() << "400 surfaces loaded under a bound of 300";
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("would make more than 300 surfaces"));
+  }
+}
+
 TEST(MgfLoader, UnbalancedTransform) {
   EXPECT_MGF_ERROR(kTriangle + "xf -t 1 0 0\nf p q r\nxf\nxf\n", 10,
                    {"xf: ends a transform, but none is open in this file"});

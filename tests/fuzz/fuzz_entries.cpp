@@ -60,7 +60,9 @@ void Mgf(std::string_view input) {
   const fs::path mgf = Scratch() / "fuzz.mgf";
   WriteSplit(input, "#INCLUDE", mgf, Scratch() / "inc.mgf");
   try {
-    LoadSceneMgf(mgf.string());
+    // Lower copy bounds than a user's (MgfLimits): the corpus fills with nested arrays, and
+    // at the defaults the target ran at 36 executions a second.
+    LoadSceneMgf(mgf.string(), MgfLimits{1000, 1000000, 50000});
   } catch (const SceneError&) {
   }
 }
