@@ -86,6 +86,8 @@ class TransferProtocol final : public SimProtocol {
     }
   }
   int64_t transfers() const { return transfers_; }
+  // Shots whose selection had to wait for their surface (kept in the traced order).
+  int64_t delayed() const { return delayed_; }
 
  private:
   static int MaxPatch(const SimWorkload& w) {
@@ -151,11 +153,6 @@ class TransferProtocol final : public SimProtocol {
   size_t next_ = 0;
   int in_flight_ = 0;
   int64_t transfers_ = 0;
- public:
-  // Shots whose selection had to wait for their surface (kept in the traced order).
-  int64_t delayed() const { return delayed_; }
-
- private:
   int64_t delayed_ = 0;
   size_t delayed_at_ = ~size_t{0};
 };

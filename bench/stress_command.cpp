@@ -205,9 +205,9 @@ std::string Check(const Draw& d, const nlohmann::json& run, const nlohmann::json
 
 // The sequential solver is itself order-sensitive (README, "Known problems"): a result that
 // one of kOrderSeeds reordered sequential solves reaches too (or the sequential solve run to
-// the convergence the run reached) is the core's, not the variant's. True if `run` lies within the envelope of `seeds` (energy created at most
-// theirs + 1e-3; on the fixed mesh every surface with 1e-3 of a channel's power within
-// [min - 2 %, max + 2 %] of theirs).
+// the convergence the run reached) is the core's, not the variant's. True if `run` lies
+// within the envelope of `seeds` (energy created at most theirs + 1e-3; on the fixed mesh
+// every surface with 1e-3 of a channel's power within [min - 2 %, max + 2 %] of theirs).
 constexpr int kOrderSeeds = 8;
 
 bool WithinOrderings(const Draw& d, const nlohmann::json& run, const std::vector<nlohmann::json>& seeds) {

@@ -177,14 +177,12 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
   // dips below zero there), the kernel alone weighs: taking that as "all clear" gave a
   // link its whole unoccluded transport though every ray was blocked (a floor triangle into
   // the Cornell tall block's front, +17.5 % on the face in some shooting orders).
-  double total = 0, clear = 0;
-  for (int k = 0; k < m; ++k) total += w[k];
-  const double* weight = total > 0 ? w : gk;
-  total = 0;
+  double total = 0, clear = 0, total_g = 0, clear_g = 0;
   for (int k = 0; k < m; ++k) {
-    total += weight[k];
-    if (!hit[k]) clear += weight[k];
+    total += w[k], total_g += gk[k];
+    if (!hit[k]) clear += w[k], clear_g += gk[k];
   }
+  if (!(total > 0)) total = total_g, clear = clear_g;
   return clear == total ? 1.0 : clear / total;
 }
 
