@@ -3,6 +3,7 @@
 // Metres; every surface one-sided, counter-clockwise seen from its lit side.
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "scenes/builtin.h"
 #include "scenes/reference_form_factor.h"
@@ -78,6 +79,8 @@ Scene OccludedPlates(const SceneParameters& params) {
   return std::move(b).Build();
 }
 
+std::string FloorTile(int i, int j) { return "floor." + std::to_string(i) + "." + std::to_string(j); }
+
 Scene Furnace(const SceneParameters& params) {
   const double rho = NumberParameter(params, "reflectance");
   const double e = NumberParameter(params, "emission");
@@ -85,7 +88,15 @@ Scene Furnace(const SceneParameters& params) {
   SceneBuilder b("furnace");
   b.AddMaterial("wall", {rho, rho, rho}, {e, e, e});
   // A 1 x 1 x length box (the unit cube by default), every wall facing its centre.
-  b.AddSurface("floor", "wall", {{0, 0, 0}, {1, 0, 0}, {1, l, 0}, {0, l, 0}});
+  // The floor as one surface, or as n x n tiles ("floor.i.j"): coplanar neighbours see
+  // nothing of each other, so the exact answer is the same.
+  const int n = IntParameter(params, "tiles", 1, 64);
+  if (n == 1) b.AddSurface("floor", "wall", {{0, 0, 0}, {1, 0, 0}, {1, l, 0}, {0, l, 0}});
+  for (int i = 0; i < n && n > 1; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x0 = double(i) / n, x1 = double(i + 1) / n, y0 = l * j / n, y1 = l * (j + 1) / n;
+      b.AddSurface(FloorTile(i, j), "wall", {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}});
+    }
   b.AddSurface("ceiling", "wall", {{0, l, 1}, {1, l, 1}, {1, 0, 1}, {0, 0, 1}});
   b.AddSurface("front", "wall", {{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}});
   b.AddSurface("back", "wall", {{0, l, 0}, {1, l, 0}, {1, l, 1}, {0, l, 1}});
@@ -143,15 +154,19 @@ std::vector<BuiltinScene> ExactAnswerScenes() {
       "closed box of identical emitting walls; exact answer B = E / (1 - rho)",
       {{"reflectance", "0.5", "wall reflectance rho, in [0, 1)"},
        {"emission", "1", "wall exitance E (W/m^2)"},
-       {"length", "1", "extent along y (m): 1 is the unit cube, more an elongated box"}},
+       {"length", "1", "extent along y (m): 1 is the unit cube, more an elongated box"},
+       {"tiles", "1", "the floor as n x n tiles (integer, 1-64)"}},
       Furnace};
   furnace.exact = [](const SceneParameters& p) {
     const double rho = NumberParameter(p, "reflectance");
     if (!(rho >= 0 && rho < 1)) throw SceneError({}, "parameter 'reflectance' must be in [0, 1)");
     const double b = NumberParameter(p, "emission") / (1 - rho);
     std::vector<ExactRadiosity> out;
-    for (const char* wall : {"floor", "ceiling", "front", "back", "left", "right"})
-      out.push_back({wall, b, 0});
+    for (const char* wall : {"ceiling", "front", "back", "left", "right"}) out.push_back({wall, b, 0});
+    const int n = IntParameter(p, "tiles", 1, 64);
+    if (n == 1) out.push_back({"floor", b, 0});
+    for (int i = 0; i < n && n > 1; ++i)
+      for (int j = 0; j < n; ++j) out.push_back({FloorTile(i, j), b, 0});
     return out;
   };
   return {parallel, perpendicular, occluded, furnace};

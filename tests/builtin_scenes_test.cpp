@@ -96,7 +96,7 @@ TEST(BuiltinScenes, BadSpecsAreRejected) {
               HasSubstr("unknown built-in scene 'cornel' (built-ins: cornell,"));
   EXPECT_EQ(MessageOf("furnace:colour=1"),
             "unknown parameter 'colour' for built-in scene 'furnace' (parameters: reflectance, "
-            "emission, length)");
+            "emission, length, tiles)");
   EXPECT_THAT(MessageOf("cornell:size=2"), HasSubstr("(it takes none)"));
   EXPECT_EQ(MessageOf("parallel-plates:distance=abc"),
             "parameter 'distance' must be a number, got 'abc'");
@@ -183,6 +183,26 @@ TEST(BuiltinScenes, FurnaceIsAClosedInwardFacingCube) {
     EXPECT_EQ(count, 1);
     EXPECT_EQ(edges.count({edge.second, edge.first}), 1u);
   }
+}
+
+TEST(BuiltinScenes, FurnaceFloorAsTilesKeepsTheBoxAndItsExactAnswer) {
+  const Scene s = MakeBuiltinScene("furnace:tiles=3,length=2");
+  ASSERT_EQ(s.surfaces.size(), 5u + 9u);
+  EXPECT_DOUBLE_EQ(s.TotalArea(), 10.0);  // floor and ceiling 2 m^2, four walls 1 or 2
+  std::set<std::string> tiles;
+  for (const Surface& w : s.surfaces)
+    if (w.name.rfind("floor.", 0) == 0) {
+      tiles.insert(w.name);
+      EXPECT_NEAR(UnitNormal(w).z, 1.0, 1e-12) << w.name;
+    }
+  EXPECT_EQ(tiles.size(), 9u);
+  EXPECT_TRUE(tiles.count("floor.2.2"));
+  // The exact answer names every tile, the same B for all.
+  const auto exact = BuiltinExactAnswers("furnace:tiles=3,reflectance=0.75");
+  ASSERT_EQ(exact.size(), 14u);
+  for (const ExactRadiosity& e : exact) EXPECT_DOUBLE_EQ(e.radiosity, 4.0) << e.surface;
+  EXPECT_THAT(MessageOf("furnace:tiles=0"), HasSubstr("tiles"));
+  EXPECT_THAT(MessageOf("furnace:tiles=1.5"), HasSubstr("tiles"));
 }
 
 TEST(BuiltinScenes, CornellBoxFacesTheRightWay) {
