@@ -177,7 +177,11 @@ int RunAccuracy(const AccuracyArgs& a) {
   if (a.samples_per_side < 1 || a.samples_per_side > 64)
     throw std::invalid_argument("--samples-per-side must be in [1, 64]");
   if (a.out.empty()) throw std::invalid_argument("--out DIR is required");
-  Options(a, a.orders[0], a.epsilons[0]);  // validates convergence and min-area up front
+  {  // validates convergence, min-area and receiver-detail up front
+    SolveOptions o = Options(a, a.orders[0], a.epsilons[0]);
+    o.receiver_detail = a.receiver_detail;
+    if (const std::string why = o.Validate(); !why.empty()) throw std::invalid_argument(why);
+  }
 
   const Scene scene = LoadScene(a.scene);
   if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
@@ -220,7 +224,9 @@ int RunAccuracy(const AccuracyArgs& a) {
   for (int rep = 0; rep < a.repetitions; ++rep)
     for (Point& p : points) {
       const double load_before = SampleMachine().load_average;
-      const Sample s = Solve(scene, Options(a, p.order, p.epsilon), k);
+      SolveOptions o = Options(a, p.order, p.epsilon);
+      o.receiver_detail = a.receiver_detail;  // the measured solves only, not the reference
+      const Sample s = Solve(scene, o, k);
       p.walls.push_back(s.wall_seconds);
       p.loads.push_back(std::max(load_before, SampleMachine().load_average));
       if (rep == 0) {  // solves are deterministic: the answer and counters are the same
@@ -248,6 +254,7 @@ int RunAccuracy(const AccuracyArgs& a) {
   j["scene"] = a.scene;
   j["machine"] = {{"name", MachineName()}, {"topology", TopologyJson()}};
   j["settings"] = {{"convergence", a.convergence}, {"min_area", a.min_area},
+                   {"receiver_detail", a.receiver_detail},
                    {"repetitions", a.repetitions}, {"samples_per_side", k}};
   j["reference"] = ref.description;
   j["points"] = json::array();

@@ -18,6 +18,7 @@ struct AccuracyArgs {
   std::vector<double> epsilons{1e-2, 1e-3, 1e-4};
   double convergence = 0.9999;
   double min_area = 1e-6;
+  double receiver_detail = 0;  // SolveOptions::receiver_detail of the measured solves
   int repetitions = 3;
   int reference_order = 3;
   double reference_epsilon = 0;  // 0: a quarter of the smallest epsilon

@@ -366,6 +366,11 @@ int RunScenes() {
       ->capture_default_str();
   cmd_solve->add_option("--pin", solve.pin, "Thread pinning: none, compact or scatter")
       ->capture_default_str();
+  cmd_solve->add_option("--receiver-detail", solve.options.receiver_detail,
+                        "Take a link onto an already subdivided receiver to its children when it "
+                        "would misplace more than this share of what it carries (0: off; 0.03 "
+                        "keeps a furnace's leaves within 1 % at order 2; README, accuracy)")
+      ->capture_default_str();
   cmd_solve->add_flag("--force-effects", solve.options.force_all_effects,
                       "Simulate every effect even where it cannot change the answer");
   cmd_solve->add_flag("--no-cull", no_cull,
@@ -432,6 +437,9 @@ int RunScenes() {
       ->capture_default_str();
   cmd_accuracy->add_option("--min-area", accuracy.min_area,
                            "Smallest element, relative to the total area")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--receiver-detail", accuracy.receiver_detail,
+                           "The measured solves' --receiver-detail (not the reference's)")
       ->capture_default_str();
   cmd_accuracy->add_option("--repetitions", accuracy.repetitions,
                            "Timed solves per point (interleaved; the median is reported)")

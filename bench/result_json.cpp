@@ -67,6 +67,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"convergence_target", o.convergence},
                  {"oracle", OracleName(o.oracle)},
                  {"force_all_effects", o.force_all_effects},
+                 {"receiver_detail", o.receiver_detail},
                  {"cull", o.cull},
                  {"order_seed", o.order_seed}};
   const TransferCounters& c = stats.counters;

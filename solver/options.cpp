@@ -26,6 +26,8 @@ std::string SolveOptions::Validate() const {
     return "convergence must be in [0, 1), got " + std::to_string(convergence);
   if (max_elements < 1) return "max-elements must be positive";
   if (max_shots < 1) return "max-shots must be positive";
+  if (!(std::isfinite(receiver_detail) && receiver_detail >= 0 && receiver_detail <= 1))
+    return "receiver-detail must be in [0, 1], got " + std::to_string(receiver_detail);
   if (order_seed < 0) return "order-seed must be 0 or positive, got " + std::to_string(order_seed);
   return "";
 }

@@ -22,6 +22,11 @@ struct SolveOptions {
   OracleKind oracle = OracleKind::kKernel;
   bool force_all_effects = false;   // simulate every effect even where it cannot matter
   bool cull = true;  // skip receivers the emitter cannot see (see Solver::ShotReceivers)
+  // Receiver detail: a link onto a receiver element that finer links have already
+  // subdivided is taken to its children (no new elements, more links) when it would
+  // misplace more than this share of what it carries across the element. 0: off (every link
+  // stays where the oracle's absolute threshold leaves it). See Refine in transfer.cpp.
+  double receiver_detail = 0;
   // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
   // first. Otherwise each shot takes a surface drawn, from this seed, among those with at
   // least half the largest unshot power: another order a scheduler could have chosen, to

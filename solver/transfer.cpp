@@ -210,6 +210,18 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
   const double whole_transport =
       ps.delta * (ps.near ? std::max(ps.fr.area * ps.side_fmax[0], ps.fe.area * ps.side_fmax[1])
                           : ps.fr.area * ps.fe.area * ps.gmax);
+  // Receiver detail (SolveOptions::receiver_detail): finer links have subdivided r already.
+  // A link kept on r spreads its light evenly over r, while the links from near, bright
+  // emitters bring their peaks to r's leaves; the mix puts too much light where r sees
+  // little of this emitter (the corners of a furnace: leaves at 8.4-15.7 for an exact 10,
+  // order 1, epsilon 1e-3). Each such link misplaces less than the threshold, but one sign
+  // adds up over every shot. Taken to r's children when it would misplace more than a share
+  // of what it carries: no new elements, more links.
+  if (s_.options_.receiver_detail > 0 && !r->IsLeaf()) {
+    const Variation vr = OracleVariation(ps, false);
+    if (scale * vr.receiver > s_.options_.receiver_detail * whole_transport)
+      return Split(emitter, ps, can_r, can_e, vr, err_emitter, Side::kReceiver);
+  }
   // A link whose whole transport is a small share of the threshold needs no closer look: no
   // oracle, and for visibility the clear share of a few jittered rays (an unbiased
   // estimate; aligned nodes are not), the same for every node.

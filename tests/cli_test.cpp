@@ -190,7 +190,11 @@ TEST(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(Hrad("solve no-such-scene").status, 2);
   EXPECT_EQ(Hrad("solve furnace:reflectance=1").status, 2);
   EXPECT_EQ(Hrad("solve furnace:colour=3").status, 2);
+  EXPECT_EQ(Hrad("solve furnace:tiles=0").status, 2);
   EXPECT_EQ(Hrad("frobnicate").status, 2);
+  const CommandRun detail = Hrad("solve cornell --receiver-detail 1.5");
+  EXPECT_EQ(detail.status, 2);
+  EXPECT_NE(detail.output.find("receiver-detail must be"), std::string::npos) << detail.output;
   const CommandRun negative = Hrad("solve cornell --order-seed -1");
   EXPECT_EQ(negative.status, 2);
   EXPECT_NE(negative.output.find("order-seed must be"), std::string::npos) << negative.output;

@@ -2,8 +2,14 @@
 // rectangle, energy balance, and error decreasing with epsilon.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
+#include "scenes/builtin.h"
+#include "solver/element.h"
+#include "solver/shooting.h"
+#include "solver/solver.h"
 #include "tests/test_scenes.h"
 
 namespace hrad {
@@ -118,6 +124,52 @@ INSTANTIATE_TEST_SUITE_P(Reflectances, FurnaceExact,
                                            FurnaceCase{0.5, 3, 1e-3}, FurnaceCase{0.9, 3, 1e-2}));
 
 // Irradiance integrated over a rectangle from an isotropic point light is I * solid angle.
+// The furnace's exact answer holds at every point, not only per wall. Per wall it is met
+// to 0.09 %; leaf by leaf, the default leaves 8.4-15.7 at order 1 and 8.8-12.9 at order 2
+// for an exact 10 (README, "Exact answers, hard cases, energy balance"): links the oracle
+// keeps on a whole wall spread their light evenly, while near links bring the edges' peaks.
+// With receiver detail, a link onto a wall already subdivided goes to its children.
+// Measured with 0.03: order 1 -1.9 % to +4.5 %, order 2 -0.7 % to +0.6 %.
+double WorstLeafError(const std::string& spec, int order, double receiver_detail) {
+  SolveOptions o;
+  o.order = order;
+  o.convergence = 0.9999;
+  o.receiver_detail = receiver_detail;
+  const double exact = BuiltinExactAnswers(spec).at(0).radiosity;
+  Solver solver(MakeBuiltinScene(spec), o);
+  RunShooting(solver);
+  solver.FlushAll();
+  double worst = 0;
+  for (int p = 0; p < solver.patch_count(); ++p) {
+    const PatchGeometry& g = solver.geometry(p);
+    const ElementLayout& l = solver.layout(p);
+    VisitLeaves(solver.root(p), l, [&](const Element& e) {
+      const double b = l.B(&e)[0] / std::sqrt(ElementFrame(g, e).area);  // the leaf's mean
+      worst = std::max(worst, std::fabs(b / exact - 1));
+    });
+  }
+  return worst;
+}
+
+TEST(ReceiverDetail, KeepsTheFurnaceUniformLeafByLeaf) {
+  EXPECT_LE(WorstLeafError("furnace:reflectance=0.9", 2, 0.03), 0.015);
+  EXPECT_LE(WorstLeafError("furnace:reflectance=0.9", 1, 0.03), 0.06);
+}
+
+// Tiles along the walls take those leaves' light: the worst of 16 floor tiles is 6.2 % off at
+// order 1 and 3.9 % at order 2 by default; with receiver detail 0.03, 0.66 % and 1.1 %.
+TEST(ReceiverDetail, KeepsATiledFurnaceWithinAPercentAndAHalf) {
+  for (int order = 1; order <= 2; ++order) {
+    SolveOptions o;
+    o.order = order;
+    o.convergence = 0.9999;
+    o.receiver_detail = 0.03;
+    const auto r = testing::Solve(MakeBuiltinScene("furnace:reflectance=0.9,tiles=4"), o);
+    for (const SurfaceResult& s : r.surfaces)
+      EXPECT_NEAR(s.radiosity[0], 10.0, 0.15) << s.name << " order " << order;
+  }
+}
+
 TEST(PointLight, MatchesSolidAngleFormula) {
   for (double d : {0.3, 1.0, 3.0}) {
     SceneBuilder sb("point-light");
