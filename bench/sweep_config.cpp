@@ -46,7 +46,8 @@ const std::set<std::string> kMatrixKeys = {"scenes",
                                            "name"};
 const std::set<std::string> kSolveKeys = {"order",       "epsilon",       "min_area",
                                           "convergence", "oracle",        "max_elements",
-                                          "max_shots",   "force_effects", "cull"};
+                                          "max_shots",   "force_effects", "cull",
+                                          "receiver_detail"};
 
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
@@ -255,6 +256,9 @@ class Parser {
           Fail(p, "expected a number in [0, 1)");
       } else if (key == "oracle") {
         if (value != "kernel" && value != "power") Fail(p, "expected \"kernel\" or \"power\"");
+      } else if (key == "receiver_detail") {
+        if (!value.is_number() || !(value.get<double>() >= 0 && value.get<double>() <= 1))
+          Fail(p, "expected a number in [0, 1]");
       } else if (key == "max_elements" || key == "max_shots") {
         if (!value.is_number_integer() || value < 1) Fail(p, "expected a positive integer");
       } else if (!value.is_boolean()) {  // force_effects, cull

@@ -112,6 +112,16 @@ TEST(SweepPlan, ThreadRangesSeedsAndMatricesMerge) {
   EXPECT_FALSE(plan.runs[9].cachegrind);
 }
 
+TEST(SweepPlan, ReceiverDetailBecomesItsFlag) {
+  const SweepConfig c = Parse(R"({"scenes": ["cornell"], "variants": ["sequential"],
+    "solve": {"receiver_detail": 0.03}})");
+  const std::vector<std::string> args = ExpandPlan(c).settings.at(0).SolveArgs();
+  const auto flag = std::find(args.begin(), args.end(), "--receiver-detail");
+  ASSERT_NE(flag, args.end());
+  ASSERT_NE(flag + 1, args.end());
+  EXPECT_EQ(std::stod(*(flag + 1)), 0.03);
+}
+
 TEST(SweepPlan, SolveArgumentsAndPlanRoundTrip) {
   const SweepConfig c = Parse(R"({"scenes": ["office-floor:rooms=2"],
     "solve": {"order": 1, "epsilon": 1.5e-6, "convergence": 0.9, "cull": false},
@@ -185,6 +195,9 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
             std::string::npos);
   EXPECT_NE(ErrorOf("{" + base + R"(, "solve": {"epsilon": -1}})")
                 .find("/solve/epsilon: expected a positive number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"(, "solve": {"receiver_detail": 2}})")
+                .find("/solve/receiver_detail: expected a number in [0, 1]"),
             std::string::npos);
   EXPECT_NE(ErrorOf("{" + base + R"(, "solve": [{}, {"ordr": 1}]})")
                 .find("/solve/1/ordr: unknown solve option"),
