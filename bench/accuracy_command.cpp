@@ -42,12 +42,14 @@ std::string MachineName() {
   return h + "-" + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + "cpu";
 }
 
-SolveOptions Options(const AccuracyArgs& a, int order, double epsilon) {
+// A measured solve takes the arguments' receiver detail; the reference does not.
+SolveOptions Options(const AccuracyArgs& a, int order, double epsilon, bool measured = false) {
   SolveOptions o;
   o.order = order;
   o.epsilon = epsilon;
   o.convergence = a.convergence;
   o.min_area = a.min_area;
+  if (measured) o.receiver_detail = a.receiver_detail;
   if (const std::string why = o.Validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }
@@ -177,11 +179,8 @@ int RunAccuracy(const AccuracyArgs& a) {
   if (a.samples_per_side < 1 || a.samples_per_side > 64)
     throw std::invalid_argument("--samples-per-side must be in [1, 64]");
   if (a.out.empty()) throw std::invalid_argument("--out DIR is required");
-  {  // validates convergence, min-area and receiver-detail up front
-    SolveOptions o = Options(a, a.orders[0], a.epsilons[0]);
-    o.receiver_detail = a.receiver_detail;
-    if (const std::string why = o.Validate(); !why.empty()) throw std::invalid_argument(why);
-  }
+  // Validates convergence, min-area and receiver-detail up front.
+  Options(a, a.orders[0], a.epsilons[0], /*measured=*/true);
 
   const Scene scene = LoadScene(a.scene);
   if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
@@ -224,9 +223,7 @@ int RunAccuracy(const AccuracyArgs& a) {
   for (int rep = 0; rep < a.repetitions; ++rep)
     for (Point& p : points) {
       const double load_before = SampleMachine().load_average;
-      SolveOptions o = Options(a, p.order, p.epsilon);
-      o.receiver_detail = a.receiver_detail;  // the measured solves only, not the reference
-      const Sample s = Solve(scene, o, k);
+      const Sample s = Solve(scene, Options(a, p.order, p.epsilon, /*measured=*/true), k);
       p.walls.push_back(s.wall_seconds);
       p.loads.push_back(std::max(load_before, SampleMachine().load_average));
       if (rep == 0) {  // solves are deterministic: the answer and counters are the same

@@ -92,11 +92,13 @@ Scene Furnace(const SceneParameters& params) {
   // nothing of each other, so the exact answer is the same.
   const int n = IntParameter(params, "tiles", 1, 64);
   if (n == 1) b.AddSurface("floor", "wall", {{0, 0, 0}, {1, 0, 0}, {1, l, 0}, {0, l, 0}});
-  for (int i = 0; i < n && n > 1; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x0 = double(i) / n, x1 = double(i + 1) / n, y0 = l * j / n, y1 = l * (j + 1) / n;
-      b.AddSurface(FloorTile(i, j), "wall", {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}});
-    }
+  else
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double x0 = double(i) / n, x1 = double(i + 1) / n;
+        const double y0 = l * j / n, y1 = l * (j + 1) / n;
+        b.AddSurface(FloorTile(i, j), "wall", {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}});
+      }
   b.AddSurface("ceiling", "wall", {{0, l, 1}, {1, l, 1}, {1, 0, 1}, {0, 0, 1}});
   b.AddSurface("front", "wall", {{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}});
   b.AddSurface("back", "wall", {{0, l, 0}, {1, l, 0}, {1, l, 1}, {0, l, 1}});
@@ -165,8 +167,9 @@ std::vector<BuiltinScene> ExactAnswerScenes() {
     for (const char* wall : {"ceiling", "front", "back", "left", "right"}) out.push_back({wall, b, 0});
     const int n = IntParameter(p, "tiles", 1, 64);
     if (n == 1) out.push_back({"floor", b, 0});
-    for (int i = 0; i < n && n > 1; ++i)
-      for (int j = 0; j < n; ++j) out.push_back({FloorTile(i, j), b, 0});
+    else
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) out.push_back({FloorTile(i, j), b, 0});
     return out;
   };
   return {parallel, perpendicular, occluded, furnace};
