@@ -159,13 +159,17 @@ void Solver::CollectShotReceivers(int emitter, TransferContext& ctx, std::vector
                 });
   }
   // Close surfaces stay even unseen: those that could take more than kCloseShare of the
-  // shot (form factor up to A_r / (pi d^2) for the gap d between bounding spheres).
-  const double reach = std::sqrt(max_patch_area_ / (std::numbers::pi * kCloseShare));
-  grid_.Query(centre_[emitter], reach + 2 * radius_[emitter], cand, ctx.near_stamp, ctx.seen_epoch,
-              [&](int r) {
-                const double gap = Length(centre_[r] - centre_[emitter]) - radius_[r] - radius_[emitter];
-                return gap <= 0 || geometry_[r].area / (std::numbers::pi * gap * gap) >= kCloseShare;
-              });
+  // shot (form factor up to A_r / (pi d^2) for the gap d between bounding spheres). A patch
+  // of area A_r can only be that close within sqrt(A_r / (pi kCloseShare)) + r_r + r_e of
+  // the emitter's centre, so each area class is searched as far as its largest reaches.
+  for (const AreaClass& c : area_classes_) {
+    const double reach = std::sqrt(c.max_area / (std::numbers::pi * kCloseShare));
+    c.grid.Query(centre_[emitter], reach + c.max_radius + radius_[emitter], cand, ctx.near_stamp,
+                 ctx.seen_epoch, [&](int r) {
+                   const double gap = Length(centre_[r] - centre_[emitter]) - radius_[r] - radius_[emitter];
+                   return gap <= 0 || geometry_[r].area / (std::numbers::pi * gap * gap) >= kCloseShare;
+                 });
+  }
   std::sort(cand.begin(), cand.end());  // patch order: deterministic, like the full loop
   ctx.counters.culled += n - static_cast<int64_t>(cand.size());
   for (int r : cand)

@@ -6,7 +6,22 @@
 
 namespace hrad {
 
-PatchGrid::PatchGrid(const std::vector<Bounds3>& boxes, double per_cell) : boxes_(boxes) {
+namespace {
+std::vector<int> AllOf(size_t n) {
+  std::vector<int> ids(n);
+  for (size_t i = 0; i < n; ++i) ids[i] = static_cast<int>(i);
+  return ids;
+}
+}  // namespace
+
+PatchGrid::PatchGrid(const std::vector<Bounds3>& all, double per_cell)
+    : PatchGrid(all, AllOf(all.size()), per_cell) {}
+
+PatchGrid::PatchGrid(const std::vector<Bounds3>& all, const std::vector<int>& ids, double per_cell)
+    : ids_(ids.begin(), ids.end()) {
+  boxes_.reserve(ids.size());
+  for (int id : ids) boxes_.push_back(all[id]);
+  const std::vector<Bounds3>& boxes = boxes_;
   for (const Bounds3& b : boxes) bounds_.Add(b);
   if (boxes.empty() || bounds_.Empty()) return;
   const Vec3 ext = bounds_.Extent();
@@ -30,10 +45,10 @@ PatchGrid::PatchGrid(const std::vector<Bounds3>& boxes, double per_cell) : boxes
   for (const Bounds3& b : boxes) each_cell(b, [&](size_t c) { ++count[c + 1]; });
   start_.assign(n + 1, 0);
   for (size_t c = 0; c < n; ++c) start_[c + 1] = start_[c] + count[c + 1];
-  ids_.resize(start_[n]);
+  slots_.resize(start_[n]);
   std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
   for (size_t i = 0; i < boxes.size(); ++i)
-    each_cell(boxes[i], [&](size_t c) { ids_[fill[c]++] = static_cast<int32_t>(i); });
+    each_cell(boxes[i], [&](size_t c) { slots_[fill[c]++] = static_cast<int32_t>(i); });
   cells_.assign(1, 1);
 }
 

@@ -14,6 +14,8 @@ class PatchGrid {
   PatchGrid() = default;
   // About `per_cell` patches per cell on average.
   PatchGrid(const std::vector<Bounds3>& boxes, double per_cell = 8);
+  // Only the patches `ids` names (indices into `boxes`); queries report those indices.
+  PatchGrid(const std::vector<Bounds3>& boxes, const std::vector<int>& ids, double per_cell = 8);
 
   // Appends to `out` (once each) every patch whose box comes within `radius` of `p`; uses
   // `stamp` (one entry per patch, all below `epoch`) to skip repeats.
@@ -25,7 +27,6 @@ class PatchGrid {
   template <typename Keep>
   void Query(const Vec3& p, double radius, std::vector<int>& out, std::vector<uint32_t>& stamp,
              uint32_t epoch, Keep&& keep) const;
-  const Bounds3& box(int id) const { return boxes_[id]; }
   bool empty() const { return cells_.empty(); }
 
  private:
@@ -33,9 +34,10 @@ class PatchGrid {
   Bounds3 bounds_;
   double cell_ = 1;
   int dims_[3] = {1, 1, 1};
-  std::vector<uint32_t> start_;  // CSR: cell c holds ids_[start_[c] .. start_[c + 1])
-  std::vector<int32_t> ids_;
-  std::vector<Bounds3> boxes_;
+  std::vector<uint32_t> start_;  // CSR: cell c holds slots_[start_[c] .. start_[c + 1])
+  std::vector<int32_t> slots_;   // indices into boxes_ and ids_
+  std::vector<Bounds3> boxes_;   // of the patches held, in slot order
+  std::vector<int32_t> ids_;     // the patch each slot holds
   std::vector<int> cells_;  // non-empty marker (size of the grid)
 };
 
@@ -52,9 +54,10 @@ void PatchGrid::Query(const Vec3& p, double radius, std::vector<int>& out,
       for (int x = x0; x <= x1; ++x) {
         const size_t c = (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
         for (uint32_t k = start_[c]; k < start_[c + 1]; ++k) {
-          const int id = ids_[k];
+          const int32_t slot = slots_[k];
+          const int id = ids_[slot];
           if (stamp[id] == epoch) continue;
-          const Bounds3& b = boxes_[id];  // distance from p to the box
+          const Bounds3& b = boxes_[slot];  // distance from p to the box
           double d2 = 0;
           for (int a = 0; a < 3; ++a) {
             const double v = p[a] < b.lo[a] ? b.lo[a] - p[a] : (p[a] > b.hi[a] ? p[a] - b.hi[a] : 0);

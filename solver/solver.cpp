@@ -65,10 +65,25 @@ Solver::Solver(Scene scene, const SolveOptions& options)
     boxes.push_back(b);
   }
   grid_ = PatchGrid(boxes);
+  double max_patch_area = 0;
   for (int i = 0; i < n; ++i) {
-    max_patch_area_ = std::max(max_patch_area_, geometry_[i].area);
+    max_patch_area = std::max(max_patch_area, geometry_[i].area);
     max_reflectance_ = std::max(max_reflectance_, MaxComponent(reflectance_[i]));
   }
+  constexpr int kAreaClasses = 16;  // the last holds everything below 4^-15 of the largest
+  std::vector<std::vector<int>> members(kAreaClasses);
+  area_classes_.assign(kAreaClasses, AreaClass{});
+  for (int i = 0; i < n; ++i) {
+    const double a = geometry_[i].area;
+    const int k = a > 0 ? std::clamp(static_cast<int>(std::floor(0.5 * std::log2(max_patch_area / a))), 0,
+                                     kAreaClasses - 1)
+                        : kAreaClasses - 1;
+    members[k].push_back(i);
+    area_classes_[k].max_area = std::max(area_classes_[k].max_area, a);
+    area_classes_[k].max_radius = std::max(area_classes_[k].max_radius, radius_[i]);
+  }
+  for (int k = 0; k < kAreaClasses; ++k) area_classes_[k].grid = PatchGrid(boxes, members[k]);
+  std::erase_if(area_classes_, [](const AreaClass& c) { return c.grid.empty(); });
   roots_.resize(n, nullptr);
   pending_.assign(static_cast<size_t>(n) * kChannels * kMaxBasis, 0.0f);
   has_pending_.assign(n, 0);

@@ -196,9 +196,16 @@ class Solver {
   std::vector<Rgb> absorbed_;
   std::vector<Vec3> centre_;  // bounding sphere of each patch
   std::vector<double> radius_;
-  double max_patch_area_ = 0;
   double max_reflectance_ = 0;
   PatchGrid grid_;
+  // Culling's close surfaces, one grid per class of patch area (a factor of 4 apart): a
+  // class is searched only as far as its largest patch could take kCloseShare of a shot.
+  struct AreaClass {
+    double max_area = 0;
+    double max_radius = 0;
+    PatchGrid grid;
+  };
+  std::vector<AreaClass> area_classes_;
   ElementLayout square_layout_, triangle_layout_;
   std::unique_ptr<ElementAllocator> allocator_;
   std::vector<std::unique_ptr<ElementAllocator>> adopted_allocators_;
