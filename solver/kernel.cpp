@@ -44,11 +44,13 @@ double PointPolygonFormFactor(const Vec3& x, const Vec3& nx, const Vec3* vertice
   if (Dot(pn, x - vertices[0]) <= 0) return 0;  // x behind the (one-sided) emitter
   // Clip against x's tangent plane, keeping the part in front: Sutherland-Hodgman, one plane.
   Vec3 clipped[8];
+  double height[4];  // of each vertex above x's tangent plane
+  for (int i = 0; i < n; ++i) height[i] = Dot(nx, vertices[i] - x);
   int m = 0;
   for (int i = 0; i < n; ++i) {
     const Vec3& a = vertices[i];
     const Vec3& b = vertices[(i + 1) % n];
-    const double da = Dot(nx, a - x), db = Dot(nx, b - x);
+    const double da = height[i], db = height[(i + 1) % n];
     if (da > 0) clipped[m++] = a;
     if ((da > 0) != (db > 0)) {
       const double t = da / (da - db);
@@ -56,17 +58,22 @@ double PointPolygonFormFactor(const Vec3& x, const Vec3& nx, const Vec3* vertice
     }
   }
   if (m < 3) return 0;
+  // Each edge (a, b) seen from x subtends theta, and contributes theta (nx . a x b) / |a x b|;
+  // both factors are ratios, so a and b need not be normalised.
   double sum = 0;
-  Vec3 a = Normalize(clipped[m - 1] - x);
+  Vec3 a = clipped[m - 1] - x;
+  double aa = Dot(a, a);
   for (int i = 0; i < m; ++i) {
-    const Vec3 b = Normalize(clipped[i] - x);
+    const Vec3 b = clipped[i] - x;
+    const double bb = Dot(b, b);
     const Vec3 c = Cross(a, b);
-    const double sin_theta = Length(c);
-    if (sin_theta > 1e-15) {
-      const double theta = AngleOf(sin_theta, Dot(a, b));
-      sum += theta * Dot(nx, c) / sin_theta;
+    const double cc = Dot(c, c);
+    if (cc > 1e-30 * aa * bb) {  // sin(theta) > 1e-15
+      const double sin_scaled = std::sqrt(cc);
+      sum += AngleOf(sin_scaled, Dot(a, b)) * Dot(nx, c) / sin_scaled;
     }
     a = b;
+    aa = bb;
   }
   const double f = std::fabs(sum) / (2 * std::numbers::pi);
   return std::isfinite(f) ? f : 0.0;
