@@ -22,12 +22,14 @@ std::string FormatDuration(double s) {
   return buf;
 }
 
-SweepProgress::SweepProgress(const SweepPlan& plan, std::vector<int> pending, bool quiet, FILE* out)
+SweepProgress::SweepProgress(const SweepPlan& plan, std::vector<int> pending, bool quiet, FILE* out,
+                             std::chrono::steady_clock::duration heartbeat)
     : plan_(plan),
       pending_(std::move(pending)),
       quiet_(quiet),
       tty_(isatty(fileno(out))),
       out_(out),
+      heartbeat_(heartbeat),
       total_(int(pending_.size())),
       sum_by_setting_(plan.settings.size(), 0.0),
       count_by_setting_(plan.settings.size(), 0) {}
@@ -54,15 +56,24 @@ double SweepProgress::EtaSeconds() const {
 
 void SweepProgress::Start(int run) {
   current_ = run;
-  current_start_ = std::chrono::steady_clock::now();
+  current_start_ = last_draw_ = std::chrono::steady_clock::now();
   if (tty_ && !quiet_) Draw();
 }
 
 void SweepProgress::Tick() {
-  if (quiet_ || !tty_) return;
+  if (quiet_ || current_ < 0) return;
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_draw_ < std::chrono::milliseconds(250)) return;
-  Draw();
+  if (tty_) {
+    if (now - last_draw_ >= std::chrono::milliseconds(250)) Draw();
+    return;
+  }
+  if (now - last_draw_ < heartbeat_) return;
+  last_draw_ = now;
+  std::fprintf(out_, "sweep: [%d/%d] %s: running for %s, ETA %s\n", done_, total_,
+               plan_.runs[current_].id.c_str(),
+               FormatDuration(std::chrono::duration<double>(now - current_start_).count()).c_str(),
+               FormatDuration(EtaSeconds()).c_str());
+  std::fflush(out_);
 }
 
 void SweepProgress::Finish(int run, bool ok, double seconds, const std::string& what) {

@@ -1,5 +1,6 @@
 // The sweep's progress on stderr: a bar with the ETA on a terminal (redrawn in place), one
-// line per run otherwise, nothing with -q. The ETA sums, over the runs still to go, the
+// line per run otherwise (and one every `heartbeat` while a run goes on: a 40-minute run is
+// not silent in a log), nothing with -q. The ETA sums, over the runs still to go, the
 // mean time of their configuration's finished runs (else of every finished run); runs
 // under cachegrind, the mean of finished ones, else 40 times that.
 #pragma once
@@ -16,7 +17,8 @@ namespace hrad {
 class SweepProgress {
  public:
   // `pending`: the plan's runs still to do, in order.
-  SweepProgress(const SweepPlan& plan, std::vector<int> pending, bool quiet, FILE* out = stderr);
+  SweepProgress(const SweepPlan& plan, std::vector<int> pending, bool quiet, FILE* out = stderr,
+                std::chrono::steady_clock::duration heartbeat = std::chrono::minutes(5));
   ~SweepProgress();
 
   void Start(int run);  // index into plan.runs
@@ -38,6 +40,7 @@ class SweepProgress {
   FILE* out_;
   int done_ = 0, failed_ = 0, total_ = 0;
   int current_ = -1;
+  std::chrono::steady_clock::duration heartbeat_;
   std::chrono::steady_clock::time_point current_start_, last_draw_;
   std::vector<double> sum_by_setting_;
   std::vector<int> count_by_setting_;

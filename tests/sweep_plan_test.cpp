@@ -5,9 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
+#include <thread>
 
 #include "bench/sweep_config.h"
+#include "bench/sweep_progress.h"
 
 namespace hrad {
 namespace {
@@ -220,6 +225,43 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
             std::string::npos);
   EXPECT_NE(ErrorOf("{\"scenes\": [").find("config.json:1:"), std::string::npos);
   EXPECT_NE(ErrorOf("{\"scenes\": [").find("not valid JSON"), std::string::npos);
+}
+
+// Written to a log (not a terminal), a long run is not silent: a line when each run ends,
+// and one per heartbeat while it goes on, naming it and how long it has run.
+TEST(SweepProgress, InALogALongRunSaysItIsStillRunning) {
+  const SweepPlan plan = ExpandPlan(Parse(kMatrix));
+  std::vector<int> pending;
+  for (size_t i = 0; i < plan.runs.size(); ++i) pending.push_back(static_cast<int>(i));
+  char* text = nullptr;
+  size_t size = 0;
+  FILE* log = open_memstream(&text, &size);
+  ASSERT_NE(log, nullptr);
+  {
+    SweepProgress progress(plan, pending, false, log, std::chrono::milliseconds(500));
+    progress.Start(0);
+    progress.Tick();  // too soon: nothing
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    progress.Tick();
+    progress.Tick();  // within the next heartbeat: nothing more
+    progress.Finish(0, true, 0.05, "done");
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    progress.Tick();  // between runs: nothing
+  }
+  std::fclose(log);
+  const std::string out(text, size);
+  std::free(text);
+  const std::string id = plan.runs[0].id, total = std::to_string(plan.runs.size());
+  const std::string heartbeat = "sweep: [0/" + total + "] " + id + ": running for ";
+  const std::string finished = "sweep: [1/" + total + "] " + id + ": done, 0.05 s, ETA " +
+                               FormatDuration(0.05 * (plan.runs.size() - 1)) + "\n";
+  // One heartbeat (its "for 1s" depends on the clock), then the line of the finished run.
+  ASSERT_EQ(out.rfind(heartbeat, 0), 0u) << out;
+  EXPECT_EQ(out.find(heartbeat, 1), std::string::npos) << out;
+  const size_t newline = out.find('\n');
+  ASSERT_NE(newline, std::string::npos) << out;
+  EXPECT_NE(out.substr(0, newline).find(", ETA ?"), std::string::npos) << out;
+  EXPECT_EQ(out.substr(newline + 1), finished) << out;
 }
 
 }  // namespace
