@@ -228,14 +228,14 @@ int RunSolve(SolveArgs a) {
                            {"scheduler", vo.scheduler}};
     run_info["wall_seconds"] = stats.wall_seconds;
     run_info["accounting"] = TimeAccountJson(AccountTime(vstats, CyclesPerSecond()));
-    const std::string bytes = EncodeTrace(buffers, run_info);
-    outputs.Write(trace_h, bytes);
+    uint64_t bytes = 0;
+    outputs.Write(trace_h, [&](std::ostream& out) { bytes = WriteTrace(out, buffers, run_info); });
     size_t events = 0;
     uint64_t dropped = 0;
     for (const auto& b : buffers) events += b->size(), dropped += b->dropped();
     trace_summary = {{"file", a.trace_out},
                      {"events", events},
-                     {"bytes", bytes.size()},
+                     {"bytes", bytes},
                      {"dropped_events", dropped}};
     if (dropped > 0 && !a.quiet)
       std::fprintf(stderr,

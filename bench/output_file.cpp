@@ -27,9 +27,15 @@ int PendingOutputs::Reserve(const std::string& path) {
 }
 
 void PendingOutputs::Write(int handle, const std::string& bytes) {
+  Write(handle, [&](std::ostream& out) {
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  });
+}
+
+void PendingOutputs::Write(int handle, const std::function<void(std::ostream&)>& write) {
   Entry& e = entries_.at(handle);
   std::ofstream out(e.temp, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  write(out);
   out.close();
   if (!out) throw std::runtime_error("cannot write '" + e.path + "': " + std::strerror(errno));
   e.written = true;

@@ -2,6 +2,8 @@
 // and renamed into place only when the whole command has succeeded.
 #pragma once
 
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,8 @@ class PendingOutputs {
   // returns a handle for Write(). Throws std::runtime_error naming the path.
   int Reserve(const std::string& path);
   void Write(int handle, const std::string& bytes);
+  // Writes through `write` (what is too large to build as a string first).
+  void Write(int handle, const std::function<void(std::ostream&)>& write);
   // Renames every written file into place.
   void Commit();
 

@@ -34,8 +34,8 @@ const char* KindName(TraceKind k) {
 
 }  // namespace
 
-std::string EncodeTrace(const std::vector<std::unique_ptr<TraceBuffer>>& buffers,
-                        const nlohmann::json& run) {
+uint64_t WriteTrace(std::ostream& out, const std::vector<std::unique_ptr<TraceBuffer>>& buffers,
+                    const nlohmann::json& run) {
   nlohmann::json header = run;
   header["format"] = "hrad trace";
   header["version"] = 1;
@@ -82,14 +82,22 @@ std::string EncodeTrace(const std::vector<std::unique_ptr<TraceBuffer>>& buffers
   header["events"] = total;
   header["events_per_worker"] = per_worker;
   header["events_per_kind"] = per_kind;
-  std::string out = std::string(kMagic) + "\n" + header.dump() + "\n";
-  const size_t at = out.size();
-  out.resize(at + total * sizeof(TraceEvent));
-  char* p = out.data() + at;
+  const std::string head = std::string(kMagic) + "\n" + header.dump() + "\n";
+  out.write(head.data(), static_cast<std::streamsize>(head.size()));
   for (const auto& b : buffers)
-    for (size_t i = 0; i < b->size(); ++i, p += sizeof(TraceEvent))
-      std::memcpy(p, &(*b)[i], sizeof(TraceEvent));
-  return out;
+    for (size_t c = 0; c < b->chunk_count(); ++c) {
+      const std::span<const TraceEvent> events = b->chunk(c);
+      out.write(reinterpret_cast<const char*>(events.data()),
+                static_cast<std::streamsize>(events.size_bytes()));
+    }
+  return head.size() + total * sizeof(TraceEvent);
+}
+
+std::string EncodeTrace(const std::vector<std::unique_ptr<TraceBuffer>>& buffers,
+                        const nlohmann::json& run) {
+  std::ostringstream out;
+  WriteTrace(out, buffers, run);
+  return std::move(out).str();
 }
 
 std::optional<Trace> ReadTrace(const std::string& path, std::string* why) {

@@ -12,7 +12,9 @@
 // and read back whole by ReadTrace.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <ostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -22,7 +24,12 @@
 
 namespace hrad {
 
-// The file's bytes: `run` (variant, threads, scene, …) joins the header's JSON.
+// Writes the file to `out`, the events straight from the buffers' chunks (a 1.3 GB trace is
+// not held in memory twice); returns the bytes written. `run` (variant, threads, scene, …)
+// joins the header's JSON.
+uint64_t WriteTrace(std::ostream& out, const std::vector<std::unique_ptr<TraceBuffer>>& buffers,
+                    const nlohmann::json& run);
+// The same bytes as a string.
 std::string EncodeTrace(const std::vector<std::unique_ptr<TraceBuffer>>& buffers,
                         const nlohmann::json& run);
 

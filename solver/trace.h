@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -68,6 +69,11 @@ class TraceBuffer {
   uint64_t dropped() const { return dropped_; }
   size_t size() const { return chunks_.empty() ? 0 : (chunks_.size() - 1) * kChunk + used_; }
   const TraceEvent& operator[](size_t i) const { return chunks_[i / kChunk].get()[i % kChunk]; }
+  // The events as recorded, in contiguous runs (what a writer streams without a copy).
+  size_t chunk_count() const { return chunks_.size(); }
+  std::span<const TraceEvent> chunk(size_t c) const {
+    return {chunks_[c].get(), c + 1 == chunks_.size() ? used_ : kChunk};
+  }
   uint16_t worker() const { return worker_; }
 
  private:
