@@ -3,6 +3,8 @@
 
 #include <sys/resource.h>
 
+#include <cstdio>
+
 #include "bench/time_account_report.h"
 #include "bench/topology.h"
 
@@ -13,7 +15,18 @@ nlohmann::json RgbJson(const Rgb& c) { return nlohmann::json::array({c[0], c[1],
 
 }  // namespace
 
+// The address space's high-water mark (VmHWM), which exec resets. getrusage's ru_maxrss is
+// not: a child of a large parent (a sweep that has read a 100 MB run JSON) reports the
+// parent's size at fork as its own peak. ru_maxrss only where /proc is not there.
 int64_t PeakRssBytes() {
+  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    long long kib = -1;
+    while (std::fgets(line, sizeof line, f))
+      if (std::sscanf(line, "VmHWM: %lld kB", &kib) == 1) break;
+    std::fclose(f);
+    if (kib >= 0) return static_cast<int64_t>(kib) * 1024;
+  }
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<int64_t>(u.ru_maxrss) * 1024;

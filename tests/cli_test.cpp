@@ -2,12 +2,14 @@
 // result JSON contents, byte-identical surfaces for the same input.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -214,6 +216,34 @@ TEST(Cli, ScenesListsTheBuiltins) {
                            "office-floor", "office-building", "office-room"})
     EXPECT_NE(r.output.find(name), std::string::npos) << name;
   EXPECT_EQ(Hrad("--help").status, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// A solve's peak memory is its own: started from a large process (a sweep that has read a
+// 100 MB run JSON), it does not report the parent's size at fork as its peak.
+TEST(Cli, PeakMemoryIsTheSolvesOwnNotItsParents) {
+  const fs::path dir = fs::temp_directory_path() / ("hrad_cli_peak_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<char> ballast(400u << 20);
+  for (size_t i = 0; i < ballast.size(); i += 4096) ballast[i] = 1;  // resident, not just reserved
+  const std::string json = (dir / "c.json").string();
+  const pid_t child = fork();  // as the sweep starts its runs (popen's vfork would not copy)
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    execl(HRAD_BINARY, HRAD_BINARY, "solve", "cornell", "-q", "--json", json.c_str(), nullptr);
+    _exit(127);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  const double peak = hrad::testing::ReadJson(dir / "c.json")["memory"]["peak_rss_bytes"];
+  EXPECT_GT(peak, 1e6);
+  EXPECT_LT(peak, 300e6) << "the parent's 400 MB counted as the solve's own";
+  EXPECT_EQ(ballast[4096], 1);
+  fs::remove_all(dir);
 }
 
 }  // namespace
