@@ -1,7 +1,6 @@
 // Trace file encoding and decoding: see trace_file.h.
 #include "bench/trace_file.h"
 
-#include <cstring>
 #include <fstream>
 #include <sstream>
 
