@@ -29,7 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 DEFAULTS = {"lazy_copy": "on", "lures": "on", "arena": "thread", "scheduler": "paper",
-            "pin": "none"}
+            "pin": "none", "batches": "on"}
 COLOURS = {"emitter": "tab:blue", "transfer": "tab:red", "element": "tab:green",
            "sequential": "tab:grey"}
 
@@ -228,7 +228,8 @@ def fig5_1b(measured, simulated, out, wrote):
 def short(c):
     parts = [c.get("variant", "?"), f"x{c.get('threads', '?')}"]
     for k, default in (("queue", "optimized"), ("lazy_copy", "on"), ("lures", "on"),
-                       ("arena", "thread"), ("scheduler", "paper"), ("pin", "none")):
+                       ("arena", "thread"), ("scheduler", "paper"), ("pin", "none"),
+                       ("batches", "on")):
         if c.get(k, default) != default:
             parts.append(f"{k} {c[k]}")
     return " ".join(parts)

@@ -49,7 +49,7 @@ struct SolveArgs {
   std::string variant = "sequential";
   VariantOptions variant_options;
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized", pin = "none";
-  std::string scheduler = "paper";
+  std::string scheduler = "paper", batches = "on";
   std::string json_out, ply_out, png_out, trace_out;
   double trace_max_mib = 0;  // 0: a quarter of the machine's memory
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
@@ -147,6 +147,7 @@ int RunSolve(SolveArgs a) {
   }
   a.variant_options.lazy_copy = ParseOnOff("--lazy-copy", a.lazy_copy);
   a.variant_options.lures = ParseOnOff("--lures", a.lures);
+  a.variant_options.task_batches = ParseOnOff("--batches", a.batches);
   if (!ParseArena(a.arena, &a.variant_options.arena))
     throw UsageError("--arena must be thread, global, system, mimalloc or jemalloc, got '" +
                      a.arena + "'");
@@ -225,7 +226,8 @@ int RunSolve(SolveArgs a) {
                            {"lures", vo.lures},
                            {"lazy_copy", vo.lazy_copy},
                            {"arena", ArenaName(vo.arena)},
-                           {"scheduler", vo.scheduler}};
+                           {"scheduler", vo.scheduler},
+                           {"task_batches", vo.task_batches}};
     run_info["wall_seconds"] = stats.wall_seconds;
     run_info["accounting"] = TimeAccountJson(AccountTime(vstats, CyclesPerSecond()));
     uint64_t bytes = 0;
@@ -363,6 +365,10 @@ int RunScenes() {
                         "Emitter choice and transfer order: paper, locality, stealing, tbb")
       ->capture_default_str();
   cmd_solve->add_option("--queue", solve.queue, "Sorted-list management: naive or optimized")
+      ->capture_default_str();
+  cmd_solve->add_option("--batches", solve.batches,
+                        "Transfer level's task manager hands out runs of small transfers, "
+                        "sized by measured cost: on or off (one per request, the paper's)")
       ->capture_default_str();
   cmd_solve->add_option("--pin", solve.pin, "Thread pinning: none, compact or scatter")
       ->capture_default_str();

@@ -73,6 +73,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"arena", ArenaName(run.options.arena)},
                  {"queue", QueueName(run.options.queue)},
                  {"scheduler", run.options.scheduler},
+                 {"task_batches", run.options.task_batches},
                  {"pin", run.pin},
                  {"order", o.order},
                  {"epsilon", o.epsilon},

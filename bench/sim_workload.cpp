@@ -149,8 +149,14 @@ struct Piece {
   bool nested = false;  // a lock taken inside (a section's merge of pending lures)
   int finish = -1;      // the emitter finished in it (code 1)
   uint64_t finish_at = 0;
-  int transfer_emitter = -1, transfer_receiver = -1;  // its first whole transfer
-  uint64_t transfer_at = 0;
+  // Its whole transfers (a batch has several): emitter, receiver, raw TSC of the start, and
+  // where in ops the transfer's own steps begin (before the locks it holds at its start).
+  struct Transfer {
+    int emitter = -1, receiver = -1;
+    uint64_t at = 0;
+    size_t from = 0;
+  };
+  std::vector<Transfer> transfers;
   bool receivers = false;  // a receivers phase inside
 };
 
@@ -174,13 +180,25 @@ class PieceCutter {
       }
     }
     Piece& p = pieces_.back();
-    if (op.kind == SimOpKind::kAcquire) p.nested = true;
+    if (op.kind == SimOpKind::kAcquire) {
+      p.nested = true;
+      held_.push_back({op.mutex, p.ops.size()});
+    } else if (op.kind == SimOpKind::kRelease) {
+      for (size_t k = held_.size(); k-- > 0;)
+        if (held_[k].first == op.mutex) {
+          held_.erase(held_.begin() + static_cast<std::ptrdiff_t>(k));
+          break;
+        }
+    }
     if (IsMark(op, TraceKind::kShot)) {
       if (op.code == 0) p.shots.push_back({static_cast<int>(op.mutex), op.cycles, p.ops.size()});
       if (op.code == 1 && p.finish < 0) p.finish = static_cast<int>(op.mutex), p.finish_at = op.cycles;
-    } else if (IsMark(op, TraceKind::kTransfer) && op.code == 0 && p.transfer_emitter < 0) {
-      p.transfer_emitter = static_cast<int>(op.mutex), p.transfer_receiver = static_cast<int>(op.b);
-      p.transfer_at = op.cycles;
+    } else if (IsMark(op, TraceKind::kTransfer) && op.code == 0) {
+      // It begins at its mark, or earlier at the acquisition of a lock it holds (its
+      // receiver's): a batch's transfers are cut there, each with its own lock pairs.
+      size_t from = p.ops.size();
+      for (const auto& [mutex, at] : held_) from = std::min(from, at);
+      p.transfers.push_back({static_cast<int>(op.mutex), static_cast<int>(op.b), op.cycles, from});
     } else if (IsMark(op, TraceKind::kPhase)) {
       p.receivers = true;
     }
@@ -195,8 +213,10 @@ class PieceCutter {
   void Close() {
     pieces_.back().ops.shrink_to_fit();
     pieces_.emplace_back();
+    held_.clear();
   }
   std::vector<Piece> pieces_;
+  std::vector<std::pair<uint32_t, size_t>> held_;  // locks held in the open piece: (mutex, index)
   int depth_ = 0;
 };
 
@@ -264,7 +284,7 @@ void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
             if (emitter_level) {
               shot.body = std::move(next.ops);
               ++i, ++tasks;
-            } else if (w.lures && next.receivers && next.transfer_emitter < 0 && next.finish < 0) {
+            } else if (w.lures && next.receivers && next.transfers.empty() && next.finish < 0) {
               shot.receivers = std::move(next.ops);
               ++i;
             }
@@ -277,12 +297,28 @@ void AssembleSections(SimWorkload& w, std::vector<std::vector<Piece>>& pieces) {
         }
         continue;
       }
-      if (!emitter_level && p.transfer_emitter >= 0) {
-        const int s = index.Find(p.transfer_emitter, p.transfer_at);
-        if (s < 0) throw Bad("a transfer from emitter " + std::to_string(p.transfer_emitter) +
-                             " before its selection");
-        taken[s].push_back({p.transfer_at, SimTransfer{p.transfer_receiver, std::move(p.ops)}});
-        ++tasks;
+      if (!emitter_level && !p.transfers.empty()) {
+        // One visit's transfers: each its stretch of the piece (the first from its start,
+        // the last to its end).
+        for (size_t k = 0; k < p.transfers.size(); ++k) {
+          const Piece::Transfer& t = p.transfers[k];
+          const int s = index.Find(t.emitter, t.at);
+          if (s < 0) throw Bad("a transfer from emitter " + std::to_string(t.emitter) +
+                               " before its selection");
+          if (k > 0 && t.from <= p.transfers[k - 1].from)
+            throw Bad("a lock held from one transfer of a batch into the next");
+          SimTransfer one{t.receiver, {}};
+          if (p.transfers.size() == 1) {
+            one.body = std::move(p.ops);
+          } else {
+            const size_t from = k == 0 ? 0 : t.from;
+            const size_t to = k + 1 < p.transfers.size() ? p.transfers[k + 1].from : p.ops.size();
+            one.body.assign(p.ops.begin() + static_cast<std::ptrdiff_t>(from),
+                            p.ops.begin() + static_cast<std::ptrdiff_t>(to));
+          }
+          taken[s].push_back({t.at, std::move(one)});
+        }
+        ++tasks;  // a visit: the loop's own work outside the pieces is per visit
       } else if (!emitter_level && p.finish >= 0) {
         const int s = index.Find(p.finish, p.finish_at);
         if (s < 0) throw Bad("emitter " + std::to_string(p.finish) + " finished, never selected");
@@ -407,6 +443,7 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     const nlohmann::json& o = h["options"];
     w.queue = o.value("queue", "");
     w.lures = o.value("lures", true);
+    w.batches = o.value("task_batches", false);  // traces before batches: one per visit
     w.scheduler = o.value("scheduler", "");
     w.arena = o.value("arena", "");
     w.traced_queue = w.queue;

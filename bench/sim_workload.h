@@ -60,13 +60,14 @@ struct SimShot {
 struct SimWorkload {
   std::string variant, scene, queue, scheduler, arena, traced_queue, hrad_version;
   bool lures = true;
+  bool batches = false;  // the task manager's batches (transfer level; variants/task_manager.h)
   int traced_threads = 1;
   int patches = 0;
   double cycles_per_second = 0;
   double measured_wall_seconds = 0;
   uint64_t serial_cycles = 0;   // set-up before the workers and wrap-up after them
   uint64_t section_cycles = 0;  // a task-manager section other than a selection: the mean hold
-  uint64_t tail_cycles = 0;     // per task, the worker loop's own work outside the pieces
+  uint64_t tail_cycles = 0;     // per visit, the worker loop's own work outside the pieces
   std::vector<SimShot> shots;
   nlohmann::json measured;      // the traced run's time account (header "accounting")
   int64_t sorted_list_sections_dropped = 0;  // naive trace simulated as optimized

@@ -6,6 +6,8 @@
 #include <memory>
 #include <numeric>
 
+#include "variants/task_batches.h"
+
 namespace hrad {
 namespace {
 
@@ -37,14 +39,16 @@ void BackToTheLock(SimEngine& e, int p, uint64_t tail, int next) {
   e.Then(p, next);
 }
 
-// The paper's task manager (variants/task_manager.cpp) with the trace's shot order.
+// The paper's task manager (variants/task_manager.cpp) with the trace's shot order; with the
+// trace's batches, each visit takes TaskBatchSize transfers, from the simulated
+// visits' cost and the transfers' (their traced cycles), each a moving average as the run's.
 class TransferProtocol final : public SimProtocol {
  public:
   enum Tag { kNext, kPush, kDone, kErase };
   TransferProtocol(const SimWorkload& w, int procs)
       : w_(w), refill_(procs), remaining_(w.shots.size(), 0),
         shooting_(static_cast<size_t>(MaxPatch(w)) + 1, 0),
-        incoming_(static_cast<size_t>(MaxPatch(w)) + 1, 0) {}
+        incoming_(static_cast<size_t>(MaxPatch(w)) + 1, 0), procs_(procs) {}
 
   void Start(SimEngine& e, int p) override {
     e.Acquire(p, kProtocolLock, kTm);
@@ -63,6 +67,7 @@ class TransferProtocol final : public SimProtocol {
         }
         remaining_[arg] = static_cast<int>(shot.transfers.size());
         --in_flight_;
+        procs_[p].since = e.now(p);  // the selection is shot work, not the visit's
         if (shot.transfers.empty()) {
           ++in_flight_;  // until it is finished
           Finish(e, p, static_cast<int>(arg));
@@ -73,23 +78,45 @@ class TransferProtocol final : public SimProtocol {
         return;
       }
       case kDone: {
-        const int s = static_cast<int>(arg >> 32), i = static_cast<int>(arg & 0xffffffff);
-        --incoming_[w_.shots[s].transfers[i].receiver];
-        if (--remaining_[s] == 0) return Finish(e, p, s);
-        --in_flight_;
-        return BackToTheLock(e, p, w_.tail_cycles, kNext);
+        Proc& me = procs_[p];
+        uint64_t cycles = 0;
+        for (const auto& [s, i] : me.batch) {
+          const SimTransfer& t = w_.shots[s].transfers[i];
+          cycles += ComputeCycles(t.body);
+          --incoming_[t.receiver];
+          if (--remaining_[s] == 0)
+            me.finished.push_back(s);
+          else
+            --in_flight_;
+        }
+        if (w_.batches && !me.batch.empty()) {
+          const double mean = static_cast<double>(cycles) / static_cast<double>(me.batch.size());
+          transfer_cycles_ = transfer_cycles_ > 0 ? transfer_cycles_ + (mean - transfer_cycles_) / 8 : mean;
+        }
+        me.batch.clear();
+        me.since = e.now(p);
+        return FinishOrBack(e, p);
       }
       case kErase:
         --in_flight_;
         shooting_[w_.shots[arg].emitter] = 0;
-        return BackToTheLock(e, p, w_.tail_cycles, kNext);
+        procs_[p].since = e.now(p);  // the finish is shot work, not the visit's
+        return FinishOrBack(e, p);
     }
   }
   int64_t transfers() const { return transfers_; }
+  int64_t visits() const { return visits_; }
   // Shots whose selection had to wait for their surface (kept in the traced order).
   int64_t delayed() const { return delayed_; }
 
  private:
+  struct Proc {
+    std::vector<std::pair<int, int>> batch;  // (shot, transfer) taken in this visit
+    std::deque<int> finished;                // shots whose last transfer it did, to finish
+    uint64_t since = 0;                      // the end of its last batch (or shot work)
+    double visit = 0;                        // its visits' cost outside transfers (average)
+    bool waited = false;                     // idle since `since`: not a visit's cost
+  };
   static int MaxPatch(const SimWorkload& w) {
     int m = std::max(0, w.patches - 1);
     for (const SimShot& s : w.shots) {
@@ -97,6 +124,17 @@ class TransferProtocol final : public SimProtocol {
       for (const SimTransfer& t : s.transfers) m = std::max(m, t.receiver);
     }
     return m;
+  }
+  // With the lock held, after a batch or an erase: finish the next emitter whose last
+  // transfer it did, or go back for more.
+  void FinishOrBack(SimEngine& e, int p) {
+    Proc& me = procs_[p];
+    if (!me.finished.empty()) {
+      const int s = me.finished.front();
+      me.finished.pop_front();
+      return Finish(e, p, s);
+    }
+    BackToTheLock(e, p, w_.tail_cycles, kNext);
   }
   // With the lock held: the emitter's last transfer is done; finish it outside the lock.
   void Finish(SimEngine& e, int p, int s) {
@@ -106,21 +144,43 @@ class TransferProtocol final : public SimProtocol {
     e.Compute(p, w_.section_cycles);
     e.Then(p, kErase, s);
   }
+  // With the lock held: run the batch, then back to the lock for Done.
+  void Take(SimEngine& e, int p) {
+    Proc& me = procs_[p];
+    ++visits_;
+    e.Compute(p, w_.section_cycles);
+    e.Release(p, kProtocolLock, kTm);
+    for (const auto& [s, i] : me.batch) e.Ops(p, &w_.shots[s].transfers[i].body, true);
+    e.Acquire(p, kProtocolLock, kTm);
+    e.Compute(p, w_.section_cycles);
+    e.Then(p, kDone);
+  }
   // With the lock held (TaskManager::Next).
   void Next(SimEngine& e, int p) {
+    Proc& me = procs_[p];
+    if (w_.batches && w_.lures && !queue_.empty()) {
+      // The visit's cost as the run measures it: from the end of the last batch to this
+      // one's taking, and the two sections (idle waits and shot work left out).
+      if (!me.waited && me.since > 0) {
+        const double cost = static_cast<double>(e.now(p) - me.since + 2 * w_.section_cycles);
+        me.visit = me.visit > 0 ? me.visit + (cost - me.visit) / 8 : cost;
+      }
+      me.waited = false;
+      const int n = TaskBatchSize(queue_.size(), refill_, me.visit, transfer_cycles_);
+      for (int k = 0; k < n; ++k) {
+        me.batch.push_back(queue_.front());
+        queue_.pop_front();
+      }
+      in_flight_ += n, transfers_ += n;
+      return Take(e, p);
+    }
     for (auto it = queue_.begin(); it != queue_.end(); ++it) {
       const SimTransfer& t = w_.shots[it->first].transfers[it->second];
       if (!w_.lures && shooting_[t.receiver]) continue;
-      const int64_t id = (static_cast<int64_t>(it->first) << 32) | it->second;
+      me.batch.push_back(*it);
       queue_.erase(it);
       ++in_flight_, ++transfers_;
-      e.Compute(p, w_.section_cycles);
-      e.Release(p, kProtocolLock, kTm);
-      e.Ops(p, &t.body, true);
-      e.Acquire(p, kProtocolLock, kTm);
-      e.Compute(p, w_.section_cycles);
-      e.Then(p, kDone, id);
-      return;
+      return Take(e, p);
     }
     if (static_cast<int>(queue_.size()) < refill_ && next_ < w_.shots.size()) {
       const SimShot& shot = w_.shots[next_];
@@ -141,6 +201,7 @@ class TransferProtocol final : public SimProtocol {
       }
       if (delayed_at_ != next_) delayed_at_ = next_, ++delayed_;
     }
+    me.waited = true;
     EndOrWait(e, p, queue_.empty() && in_flight_ == 0 && next_ >= w_.shots.size(), kNext);
   }
 
@@ -150,9 +211,11 @@ class TransferProtocol final : public SimProtocol {
   std::vector<int> remaining_;
   std::vector<char> shooting_;
   std::vector<int> incoming_;
+  std::vector<Proc> procs_;
+  double transfer_cycles_ = 0;
   size_t next_ = 0;
   int in_flight_ = 0;
-  int64_t transfers_ = 0;
+  int64_t transfers_ = 0, visits_ = 0;
   int64_t delayed_ = 0;
   size_t delayed_at_ = ~size_t{0};
 };

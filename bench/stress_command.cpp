@@ -36,6 +36,7 @@ struct Draw {
   std::string variant, arena, queue, scheduler;
   int threads = 2;
   bool lazy_copy = true, lures = true;
+  bool batches = true;  // transfer level's task manager (drawn last: earlier draws unchanged)
 };
 
 template <typename T>
@@ -108,6 +109,7 @@ Draw MakeDraw(uint64_t seed, int run) {
   for (const std::string& s : SchedulerNames())
     if (SchedulerRefuses(s, d.variant).empty()) schedulers.push_back(s);
   d.scheduler = schedulers.empty() ? "paper" : Pick(rng, schedulers);
+  if (d.variant == "transfer") d.batches = rng() % 2;
   return d;
 }
 
@@ -126,6 +128,7 @@ std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool 
       argv.insert(argv.end(), {"--lazy-copy", d.lazy_copy ? "on" : "off", "--lures",
                                d.lures ? "on" : "off", "--queue", d.queue});
     }
+    if (!d.batches) argv.insert(argv.end(), {"--batches", "off"});
   }
   if (sequential && order_seed != 0) {
     argv.insert(argv.end(), {"--order-seed", std::to_string(order_seed)});

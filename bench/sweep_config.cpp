@@ -3,7 +3,7 @@
 // Top level: "description", "matrix" (an object or a list of them) and any matrix key as a
 // default for every matrix. Matrix keys: the dimensions "scenes", "solve" (an object or a
 // list of them), "variants", "threads", "lazy_copy", "lures", "arena", "queue",
-// "scheduler", "pin", "order_seed" (each a value or a list), and "repetitions",
+// "scheduler", "batches", "pin", "order_seed" (each a value or a list), and "repetitions",
 // "time_limit_seconds", "cachegrind", "cachegrind_time_limit_seconds", "extra_args".
 #include "bench/sweep_config.h"
 
@@ -36,6 +36,7 @@ const std::set<std::string> kMatrixKeys = {"scenes",
                                            "arena",
                                            "queue",
                                            "scheduler",
+                                           "batches",
                                            "pin",
                                            "order_seed",
                                            "repetitions",
@@ -64,6 +65,7 @@ SweepMatrix Defaults() {
   m.arena = {"thread"};
   m.queue = {"optimized"};
   m.scheduler = {"paper"};
+  m.batches = {"on"};
   m.pin = {"none"};
   m.order_seed = {0};
   return m;
@@ -157,6 +159,7 @@ class Parser {
                             {"arena", m.arena},
                             {"queue", m.queue},
                             {"scheduler", m.scheduler},
+                            {"batches", m.batches},
                             {"pin", m.pin},
                             {"order_seed", m.order_seed},
                             {"extra_args", m.extra_args},
@@ -333,6 +336,8 @@ class Parser {
       m->lazy_copy = OnOff(v, p);
     } else if (key == "lures") {
       m->lures = OnOff(v, p);
+    } else if (key == "batches") {
+      m->batches = OnOff(v, p);
     } else if (key == "arena" || key == "queue" || key == "pin") {
       auto ok = [&](const std::string& s) {
         ArenaKind a;

@@ -25,7 +25,7 @@ struct SweepMatrix {
   std::vector<nlohmann::json> solves;   // each {"order": …, "epsilon": …}, only keys given
   std::vector<std::string> variants;
   std::vector<int> threads;
-  std::vector<std::string> lazy_copy, lures, arena, queue, scheduler, pin;
+  std::vector<std::string> lazy_copy, lures, arena, queue, scheduler, pin, batches;
   std::vector<int64_t> order_seed;
   std::vector<std::string> extra_args;  // passed to `hrad solve` as they are
   int repetitions = 1;

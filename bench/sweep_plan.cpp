@@ -30,10 +30,13 @@ std::string FormatNumber(const json& v) {
 
 // What identifies the computation (not how often or how long it may run).
 json IdentityJson(const SweepSetting& s) {
-  return {{"scene", s.scene_arg}, {"solve", s.solve},           {"variant", s.variant},
-          {"threads", s.threads}, {"lazy_copy", s.lazy_copy},   {"lures", s.lures},
-          {"arena", s.arena},     {"queue", s.queue},           {"scheduler", s.scheduler},
-          {"pin", s.pin},         {"order_seed", s.order_seed}, {"extra_args", s.extra_args}};
+  json j = {{"scene", s.scene_arg}, {"solve", s.solve},           {"variant", s.variant},
+            {"threads", s.threads}, {"lazy_copy", s.lazy_copy},   {"lures", s.lures},
+            {"arena", s.arena},     {"queue", s.queue},           {"scheduler", s.scheduler},
+            {"pin", s.pin},         {"order_seed", s.order_seed}, {"extra_args", s.extra_args}};
+  // Only when not the default: a setting made before batches existed keeps its identity.
+  if (s.batches != "on") j["batches"] = s.batches;
+  return j;
 }
 
 std::string MakeId(const SweepSetting& s) {
@@ -43,6 +46,7 @@ std::string MakeId(const SweepSetting& s) {
   if (s.arena != "thread") id += ".arena-" + s.arena;
   if (s.queue != "optimized") id += ".queue-" + s.queue;
   if (s.scheduler != "paper") id += ".scheduler-" + s.scheduler;
+  if (s.batches != "on") id += ".batches-" + s.batches;
   if (s.pin != "none") id += ".pin-" + s.pin;
   if (s.order_seed != 0) id += ".seed" + std::to_string(s.order_seed);
   return id + "." + HashHex(IdentityJson(s).dump()).substr(0, 8);
@@ -56,6 +60,7 @@ std::vector<std::string> SweepSetting::SolveArgs() const {
   if (variant != "sequential") {
     a.insert(a.end(), {"--lazy-copy", lazy_copy, "--lures", lures, "--arena", arena, "--queue",
                        queue, "--scheduler", scheduler});
+    if (batches != "on") a.insert(a.end(), {"--batches", batches});
   }
   a.insert(a.end(), {"--pin", pin});
   if (order_seed != 0) a.insert(a.end(), {"--order-seed", std::to_string(order_seed)});
@@ -109,6 +114,7 @@ SweepSetting SweepSetting::FromJson(const json& j) {
   s.arena = j.value("arena", "thread");
   s.queue = j.value("queue", "optimized");
   s.scheduler = j.value("scheduler", "paper");
+  s.batches = j.value("batches", "on");
   s.pin = j.value("pin", "none");
   s.order_seed = j.value("order_seed", int64_t{0});
   s.extra_args = j.value("extra_args", std::vector<std::string>{});
@@ -131,43 +137,47 @@ SweepPlan ExpandPlan(const SweepConfig& config) {
               for (const std::string& arena : m.arena)
                 for (const std::string& queue : m.queue)
                   for (const std::string& scheduler : m.scheduler)
-                    for (const std::string& pin : m.pin)
-                      for (int64_t seed : m.order_seed)
-                        for (int threads : m.threads) {
-                          SweepSetting s;
-                          s.scene = m.scenes[sc];
-                          s.scene_arg = m.scene_args[sc];
-                          s.solve = solve;
-                          s.variant = variant;
-                          s.pin = pin;
-                          s.extra_args = m.extra_args;
-                          s.repetitions = m.repetitions;
-                          s.time_limit_seconds = m.time_limit_seconds;
-                          s.cachegrind = m.cachegrind;
-                          s.cachegrind_time_limit_seconds = m.cachegrind_time_limit_seconds;
-                          if (variant == "sequential") {
-                            s.order_seed = seed;  // the mechanisms stay at their defaults
-                          } else {
-                            if (seed != 0) continue;
-                            s.threads = threads;
-                            s.lazy_copy = lazy;
-                            s.lures = lures;
-                            s.arena = arena;
-                            s.queue = queue;
-                            s.scheduler = scheduler;
+                    for (const std::string& batches : m.batches)
+                      for (const std::string& pin : m.pin)
+                        for (int64_t seed : m.order_seed)
+                          for (int threads : m.threads) {
+                            SweepSetting s;
+                            s.scene = m.scenes[sc];
+                            s.scene_arg = m.scene_args[sc];
+                            s.solve = solve;
+                            s.variant = variant;
+                            s.pin = pin;
+                            s.extra_args = m.extra_args;
+                            s.repetitions = m.repetitions;
+                            s.time_limit_seconds = m.time_limit_seconds;
+                            s.cachegrind = m.cachegrind;
+                            s.cachegrind_time_limit_seconds = m.cachegrind_time_limit_seconds;
+                            if (variant == "sequential") {
+                              s.order_seed = seed;  // the mechanisms stay at their defaults
+                            } else {
+                              if (seed != 0) continue;
+                              // Only the transfer level has a task manager to batch.
+                              if (batches != "on" && variant != "transfer") continue;
+                              s.threads = threads;
+                              s.lazy_copy = lazy;
+                              s.lures = lures;
+                              s.arena = arena;
+                              s.queue = queue;
+                              s.scheduler = scheduler;
+                              s.batches = batches;
+                            }
+                            s.id = MakeId(s);
+                            auto [it, fresh] = by_id.emplace(s.id, int(plan.settings.size()));
+                            if (fresh) {
+                              plan.settings.push_back(std::move(s));
+                              continue;
+                            }
+                            SweepSetting& kept = plan.settings[it->second];
+                            kept.repetitions = std::max(kept.repetitions, s.repetitions);
+                            kept.cachegrind = kept.cachegrind || s.cachegrind;
+                            kept.time_limit_seconds =
+                                std::max(kept.time_limit_seconds, s.time_limit_seconds);
                           }
-                          s.id = MakeId(s);
-                          auto [it, fresh] = by_id.emplace(s.id, int(plan.settings.size()));
-                          if (fresh) {
-                            plan.settings.push_back(std::move(s));
-                            continue;
-                          }
-                          SweepSetting& kept = plan.settings[it->second];
-                          kept.repetitions = std::max(kept.repetitions, s.repetitions);
-                          kept.cachegrind = kept.cachegrind || s.cachegrind;
-                          kept.time_limit_seconds =
-                              std::max(kept.time_limit_seconds, s.time_limit_seconds);
-                        }
   }
   int most = 0;
   for (const SweepSetting& s : plan.settings) most = std::max(most, s.repetitions);

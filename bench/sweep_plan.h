@@ -19,7 +19,7 @@ struct SweepSetting {
   std::string variant = "sequential";
   int threads = 1;
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized",
-              scheduler = "paper", pin = "none";
+              scheduler = "paper", pin = "none", batches = "on";
   int64_t order_seed = 0;
   std::vector<std::string> extra_args;
   int repetitions = 1;

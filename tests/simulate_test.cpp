@@ -437,11 +437,17 @@ TEST_P(SimulateReal, ReplaysItsOwnRun) {
     EXPECT_EQ(conf["shots"], run["stats"]["shooting_iterations"]) << conf.dump();
   }
   if (c.threads == 1 && std::string(c.name).rfind("transfer", 0) == 0) {
-    // On one processor every task-manager section happens as traced: the same count.
+    // On one processor every task-manager section happens as traced: the same count. With
+    // batches the simulation sizes them from its own costs, which are the trace's: close.
     int64_t traced = -1;
     for (const json& l : run["locks"])
       if (l["class"] == "task_manager") traced = l["acquisitions"];
-    EXPECT_EQ(sim["configurations"][0]["locks"]["task_manager"]["acquisitions"].get<int64_t>(), traced);
+    const int64_t simulated =
+        sim["configurations"][0]["locks"]["task_manager"]["acquisitions"].get<int64_t>();
+    if (run["config"]["task_batches"] == true && run["config"]["lures"] == true)
+      EXPECT_NEAR(static_cast<double>(simulated) / static_cast<double>(traced), 1.0, 0.1);
+    else
+      EXPECT_EQ(simulated, traced);
     EXPECT_EQ(sim["configurations"][0]["transfers"], run["stats"]["transfers"]);
   }
 }
@@ -451,6 +457,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(RealCase{"transfer_optimized_1", "--variant transfer", 1, 0.02},
                       RealCase{"transfer_naive_1", "--variant transfer --queue naive", 1, 0.02},
                       RealCase{"transfer_no_lures_1", "--variant transfer --lures off", 1, 0.02},
+                      RealCase{"transfer_unbatched_1", "--variant transfer --batches off", 1, 0.02},
+                      RealCase{"transfer_unbatched_2", "--variant transfer --batches off", 2, 0.15},
                       RealCase{"emitter_1", "--variant emitter", 1, 0.02},
                       RealCase{"element_1", "--variant element", 1, 0.02},
                       RealCase{"transfer_2", "--variant transfer", 2, 0.15},

@@ -40,6 +40,7 @@ struct Mechanisms {
   bool lures = true;
   ArenaKind arena = ArenaKind::kThread;
   QueueKind queue = QueueKind::kOptimized;
+  bool task_batches = true;  // the transfer level's task manager only
 };
 
 const Mechanisms kMechanisms[] = {
@@ -50,7 +51,16 @@ const Mechanisms kMechanisms[] = {
     {"system_arena", true, true, ArenaKind::kSystem},
     {"naive_queue", true, true, ArenaKind::kThread, QueueKind::kNaive},
     {"full_copy_no_lures", false, false},
+    {"no_batches", true, true, ArenaKind::kThread, QueueKind::kOptimized, false},
 };
+
+// Whether variant `v` uses the setting: the element variant copies no emitter and locks no
+// receiver across transfers (of the mechanisms it uses only the arena,
+// variants/element_level.cpp); only the transfer level has a task manager to batch.
+bool Uses(const std::string& v, const Mechanisms& m) {
+  if (!m.task_batches && v != "transfer") return false;
+  return v != "element" || (m.lazy_copy && m.lures && m.queue == QueueKind::kOptimized);
+}
 
 // Beside the schedulers: the library arenas.
 const Mechanisms kMimalloc = {"mimalloc_arena", true, true, ArenaKind::kMimalloc};
@@ -75,12 +85,8 @@ std::vector<Case> AllCases() {
     // The default mechanisms at 1, 2, 4 and 8 threads; each other setting at 2 and at 8
     // (oversubscribed here: where locks, lures and queues are contended most). That keeps
     // every variant's process within about two minutes on two cores.
-    // The element variant copies no emitter and locks no receiver across transfers: of the
-    // mechanisms it uses only the arena (variants/element_level.cpp), so it runs the settings
-    // that differ in the arena alone.
     for (const Mechanisms& m : kMechanisms) {
-      if (v == "element" && (!m.lazy_copy || !m.lures || m.queue != QueueKind::kOptimized))
-        continue;
+      if (!Uses(v, m)) continue;
       for (int t : {1, 2, 4, 8})
         if (&m == &kMechanisms[0] || t == 2 || t == 8) cases.push_back({v, m, t});
     }
@@ -116,8 +122,7 @@ std::vector<Case> SmokeCases() {
   for (const std::string& v : VariantRegistry::Names()) {
     if (v == "sequential") continue;
     for (const Mechanisms& m : kMechanisms) {
-      if (v == "element" && (!m.lazy_copy || !m.lures || m.queue != QueueKind::kOptimized))
-        continue;
+      if (!Uses(v, m)) continue;
       for (int t : {2, 4}) cases.push_back({v, m, t, "paper", true});
     }
   }
@@ -307,6 +312,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
   vo.lures = c.mech.lures;
   vo.arena = c.mech.arena;
   vo.queue = c.mech.queue;
+  vo.task_batches = c.mech.task_batches;
   vo.scheduler = c.scheduler;
   for (const std::string scene_name : {"cornell", "box", "office", "office_fixed_mesh"}) {
     if (c.small && (scene_name == "office" || (scene_name == "office_fixed_mesh" && !c.fixed_office)))

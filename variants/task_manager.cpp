@@ -59,18 +59,29 @@ bool TaskManager::SelectEmitterLocked(Worker& w, std::unique_lock<InstrumentedMu
   return true;
 }
 
-bool TaskManager::Next(Worker& w, Task* task) {
+bool TaskManager::Batches() const {
+  return state_.options().task_batches && state_.options().lures;
+}
+
+bool TaskManager::Next(Worker& w, std::vector<Task>* batch, double visit_cycles) {
   std::unique_lock<InstrumentedMutex> lock(lock_);
-  auto take = [&](std::deque<Task>::iterator it) {
-    *task = *it;
-    queue_.erase(it);
-    ++in_flight_;
-    return true;
-  };
+  batch->clear();
   for (;;) {
+    if (Batches() && !queue_.empty()) {
+      const int n = TaskBatchSize(queue_.size(), refill_, visit_cycles, transfer_cycles_);
+      batch->assign(queue_.begin(), queue_.begin() + n);
+      queue_.erase(queue_.begin(), queue_.begin() + n);
+      in_flight_ += n;
+      return true;
+    }
     // Without lures, a transfer into a surface being shot waits in the queue.
     for (auto it = queue_.begin(); it != queue_.end(); ++it)
-      if (state_.options().lures || !state_.shooting(it->receiver)) return take(it);
+      if (state_.options().lures || !state_.shooting(it->receiver)) {
+        batch->push_back(*it);
+        queue_.erase(it);
+        ++in_flight_;
+        return true;
+      }
     if (!stopping_ && static_cast<int>(queue_.size()) < refill_ && SelectEmitterLocked(w, lock))
       continue;
     if (queue_.empty() && in_flight_ == 0) {
@@ -90,28 +101,63 @@ bool TaskManager::Next(Worker& w, Task* task) {
   }
 }
 
-void TaskManager::Done(Worker& w, const Task& task) {
-  bool last = false;
+void TaskManager::Done(Worker& w, const std::vector<Task>& batch, uint64_t cycles) {
+  std::vector<int> finished;  // emitters whose last transfer this was (rare: once a shot)
   {
     std::lock_guard<InstrumentedMutex> lock(lock_);
-    --incoming_[task.receiver];
-    last = --remaining_[task.emitter] == 0;
-    if (!last) --in_flight_;
+    for (const Task& task : batch) {
+      --incoming_[task.receiver];
+      // The last one stays in flight until its emitter is finished: an idle worker must not
+      // conclude that nothing is going on while its unshot power is about to change.
+      if (--remaining_[task.emitter] == 0)
+        finished.push_back(task.emitter);
+      else
+        --in_flight_;
+    }
+    if (Batches() && !batch.empty()) {
+      const double mean = static_cast<double>(cycles) / static_cast<double>(batch.size());
+      transfer_cycles_ = transfer_cycles_ > 0 ? transfer_cycles_ + (mean - transfer_cycles_) / 8 : mean;
+    }
   }
-  if (last) {
-    // Still in flight until the emitter is finished: an idle worker must not conclude
-    // that nothing is going on while its unshot power is about to change.
-    state_.FinishEmitter(task.emitter, w);
+  for (const int e : finished) {  // outside the lock, one at a time
+    state_.FinishEmitter(e, w);
     std::lock_guard<InstrumentedMutex> lock(lock_);
     --in_flight_;
-    shooting_.erase(std::find(shooting_.begin(), shooting_.end(), task.emitter));
+    shooting_.erase(std::find(shooting_.begin(), shooting_.end(), e));
   }
   wake_.notify_all();
 }
 
 int64_t RunTaskManager(TransferRun& run, Scheduler& policy) {
   TaskManager tasks(run.state, policy, static_cast<int>(run.workers.size()));
-  return DrainTasks(run, tasks);
+  RunWorkers(run.workers, run.counters, run.probe, [&](Worker& w) {
+    std::vector<Task> batch;
+    double visit = 0;  // this worker's cycles per visit outside its transfers (moving average)
+    for (;;) {
+      // A visit's own cost: its cycles less its idle waits and the shot work done in it
+      // (culling, copies, lure merges, push/pull), which batches do not save. A transfer's
+      // cost: all of RunTransfer (its receiver's push/pull too).
+      const auto shot_work = [&] {
+        const auto& c = w.counters->phase_cycles;
+        return w.counters->idle_task_cycles + c[static_cast<int>(Phase::kReceivers)] +
+               c[static_cast<int>(Phase::kCopy)] + c[static_cast<int>(Phase::kLureMerge)] +
+               c[static_cast<int>(Phase::kPushPull)];
+      };
+      const uint64_t work0 = shot_work(), t0 = ReadCycles();
+      if (!tasks.Next(w, &batch, visit)) break;
+      const uint64_t t1 = ReadCycles(), work1 = shot_work();
+      for (const Task& t : batch) RunTransfer(run.state, w, t);
+      const uint64_t t2 = ReadCycles(), work2 = shot_work();
+      tasks.Done(w, batch, t2 - t1);
+      const uint64_t t3 = ReadCycles(), work3 = shot_work();
+      const uint64_t own = (t1 - t0) + (t3 - t2), other = (work1 - work0) + (work3 - work2);
+      const double cost = own > other ? static_cast<double>(own - other) : 0.0;
+      visit = visit > 0 ? visit + (cost - visit) / 8 : cost;
+      run.clock.Maybe(run.probe, run.state, tasks.shots());
+    }
+  });
+  run.stats.runtime_concurrency = static_cast<int>(run.workers.size());
+  return tasks.shots();
 }
 
 }  // namespace hrad

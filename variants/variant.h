@@ -29,6 +29,9 @@ struct VariantOptions {
   ArenaKind arena = ArenaKind::kThread;
   QueueKind queue = QueueKind::kOptimized;
   std::string scheduler = "paper";  // a name from SchedulerNames()
+  // The task manager hands out runs of small transfers sized by measured cost (with lures;
+  // variants/task_manager.h); off: one transfer per request, the paper's protocol.
+  bool task_batches = true;
 
   std::string Validate() const;
 };
