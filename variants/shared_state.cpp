@@ -20,15 +20,27 @@ void SharedSortedList::Update(int id, double key) {
     return;
   }
   const double old = keys_[id].exchange(key, std::memory_order_relaxed);
-  double t = total_.load(std::memory_order_relaxed);
-  while (!total_.compare_exchange_weak(t, t + key - old, std::memory_order_relaxed)) {
+  // This thread's slot, the same for its whole life (round robin over the slots).
+  static std::atomic<int> next_slot{0};
+  thread_local const int slot = next_slot.fetch_add(1, std::memory_order_relaxed) % kDeltaSlots;
+  std::atomic<double>& d = deltas_[slot].sum;
+  double t = d.load(std::memory_order_relaxed);
+  while (!d.compare_exchange_weak(t, t + key - old, std::memory_order_relaxed)) {
   }
+}
+
+double SharedSortedList::Total() const {
+  double t = total_.load(std::memory_order_relaxed);
+  if (kind_ != QueueKind::kNaive)
+    for (int i = 0; i < kDeltaSlots; ++i) t += deltas_[i].sum.load(std::memory_order_relaxed);
+  return t;
 }
 
 void SharedSortedList::Resum() {
   double t = 0;
   for (const auto& k : keys_) t += k.load(std::memory_order_relaxed);
   total_.store(t, std::memory_order_relaxed);
+  for (int i = 0; i < kDeltaSlots; ++i) deltas_[i].sum.store(0, std::memory_order_relaxed);
 }
 
 SharedState::SharedState(Solver& core, const VariantOptions& options)

@@ -31,7 +31,9 @@ struct Worker {
 // The paper's sorted list. `naive` (its first version): every receiver update removes and
 // re-inserts the surface in an ordered set under one lock. `optimized`: a receiver stores its
 // key in its own slot without any lock; the emitter is chosen by a scan of the slots when
-// one is needed.
+// one is needed. The optimized list's total is its keys' sum at the last Resum plus what
+// each thread changed since, on a cache line of the thread's own (one shared total, updated
+// after every transfer by every worker, moved its line between the cores each time).
 class SharedSortedList {
  public:
   SharedSortedList(int size, QueueKind kind);
@@ -40,13 +42,19 @@ class SharedSortedList {
   // The surface with the largest key among those `eligible` says yes to, or -1.
   template <typename Eligible>
   int Top(Eligible&& eligible);
-  double Total() const { return total_.load(std::memory_order_relaxed); }
+  double Total() const;
+  // Sums the keys again (with no Update running).
   void Resum();
 
  private:
+  static constexpr int kDeltaSlots = 64;  // threads share a slot past 64 (still exact)
+  struct alignas(64) Delta {
+    std::atomic<double> sum{0};
+  };
   QueueKind kind_;
   std::vector<std::atomic<double>> keys_;
-  std::atomic<double> total_{0};
+  std::atomic<double> total_{0};  // naive: the total; optimized: the sum at the last Resum
+  std::unique_ptr<Delta[]> deltas_{new Delta[kDeltaSlots]};  // optimized: changes since, by thread
   InstrumentedMutex lock_{LockClass::kSortedList};
   std::set<std::pair<double, int>> ordered_;  // naive only: (-key, id), under lock_
 };
