@@ -105,7 +105,6 @@ class TransferProtocol final : public SimProtocol {
     }
   }
   int64_t transfers() const { return transfers_; }
-  int64_t visits() const { return visits_; }
   // Shots whose selection had to wait for their surface (kept in the traced order).
   int64_t delayed() const { return delayed_; }
 
@@ -147,7 +146,6 @@ class TransferProtocol final : public SimProtocol {
   // With the lock held: run the batch, then back to the lock for Done.
   void Take(SimEngine& e, int p) {
     Proc& me = procs_[p];
-    ++visits_;
     e.Compute(p, w_.section_cycles);
     e.Release(p, kProtocolLock, kTm);
     for (const auto& [s, i] : me.batch) e.Ops(p, &w_.shots[s].transfers[i].body, true);
@@ -215,7 +213,7 @@ class TransferProtocol final : public SimProtocol {
   double transfer_cycles_ = 0;
   size_t next_ = 0;
   int in_flight_ = 0;
-  int64_t transfers_ = 0, visits_ = 0;
+  int64_t transfers_ = 0;
   int64_t delayed_ = 0;
   size_t delayed_at_ = ~size_t{0};
 };

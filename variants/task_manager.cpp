@@ -133,16 +133,16 @@ int64_t RunTaskManager(TransferRun& run, Scheduler& policy) {
   RunWorkers(run.workers, run.counters, run.probe, [&](Worker& w) {
     std::vector<Task> batch;
     double visit = 0;  // this worker's cycles per visit outside its transfers (moving average)
+    // A visit's own cost: its cycles less its idle waits and the shot work done in it
+    // (culling, copies, lure merges, push/pull), which batches do not save. A transfer's
+    // cost: all of RunTransfer (its receiver's push/pull too).
+    const auto shot_work = [&] {
+      const auto& c = w.counters->phase_cycles;
+      return w.counters->idle_task_cycles + c[static_cast<int>(Phase::kReceivers)] +
+             c[static_cast<int>(Phase::kCopy)] + c[static_cast<int>(Phase::kLureMerge)] +
+             c[static_cast<int>(Phase::kPushPull)];
+    };
     for (;;) {
-      // A visit's own cost: its cycles less its idle waits and the shot work done in it
-      // (culling, copies, lure merges, push/pull), which batches do not save. A transfer's
-      // cost: all of RunTransfer (its receiver's push/pull too).
-      const auto shot_work = [&] {
-        const auto& c = w.counters->phase_cycles;
-        return w.counters->idle_task_cycles + c[static_cast<int>(Phase::kReceivers)] +
-               c[static_cast<int>(Phase::kCopy)] + c[static_cast<int>(Phase::kLureMerge)] +
-               c[static_cast<int>(Phase::kPushPull)];
-      };
       const uint64_t work0 = shot_work(), t0 = ReadCycles();
       if (!tasks.Next(w, &batch, visit)) break;
       const uint64_t t1 = ReadCycles(), work1 = shot_work();
