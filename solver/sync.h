@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "solver/trace.h"
@@ -180,12 +181,41 @@ class TraceScope {
   uint8_t code_ = 0;
 };
 
-// A std::mutex that counts, for its class, into the calling worker's slot.
-class InstrumentedMutex {
+// A test-and-test-and-set lock whose release is a plain store: no locked instruction (on
+// x86, no wait for the store buffer to drain) at the end of a critical section. Waiters spin
+// briefly, then yield. For locks held a few microseconds at most and rarely waited for: the
+// receivers' (with lures, only ever tried but by the emitter's begin and finish).
+class SpinLock {
  public:
-  explicit InstrumentedMutex(LockClass c = LockClass::kReceiver) : class_(c) {}
-  InstrumentedMutex(const InstrumentedMutex&) = delete;
-  InstrumentedMutex& operator=(const InstrumentedMutex&) = delete;
+  bool try_lock() {
+    return !locked_.load(std::memory_order_relaxed) &&
+           !locked_.exchange(true, std::memory_order_acquire);
+  }
+  void lock() {
+    for (int spins = 0; !try_lock(); ++spins) {
+      if (spins < kSpins) {
+#if defined(__x86_64__) || defined(__i386__)
+        _mm_pause();
+#endif
+      } else {
+        std::this_thread::yield();  // the holder may be waiting for this core
+      }
+    }
+  }
+  void unlock() { locked_.store(false, std::memory_order_release); }
+
+ private:
+  static constexpr int kSpins = 128;
+  std::atomic<bool> locked_{false};
+};
+
+// A lock (std::mutex by default) that counts, for its class, into the calling worker's slot.
+template <class Lockable>
+class InstrumentedLock {
+ public:
+  explicit InstrumentedLock(LockClass c = LockClass::kReceiver) : class_(c) {}
+  InstrumentedLock(const InstrumentedLock&) = delete;
+  InstrumentedLock& operator=(const InstrumentedLock&) = delete;
 
   void lock() {
     WorkerCounters* w = CurrentWorkerCounters();
@@ -238,12 +268,14 @@ class InstrumentedMutex {
 
  private:
   int Index() const { return static_cast<int>(class_); }
-  std::mutex mutex_;
+  Lockable mutex_;
   LockClass class_;
   uint64_t acquired_at_ = 0, requested_at_ = 0;  // written only by the holder
   uint32_t trace_id_ = 0;                         // 0 until traced; written by the holder
   bool tried_ = false;                            // taken by try_lock; written by the holder
 };
+using InstrumentedMutex = InstrumentedLock<std::mutex>;
+using InstrumentedSpinLock = InstrumentedLock<SpinLock>;
 
 // Waits on a condition variable for work, as idle time: the wait alone, less the wait to
 // re-lock the mutex on waking (which the mutex's lock class counts).

@@ -71,17 +71,17 @@ class ElementLevel final : public Variant {
     std::vector<std::unique_ptr<SplitTransfer>> splits;  // under pool_lock
     std::barrier<> phase(n);
 
-    auto finish = [&](int receiver, const Rgb& incident, int64_t pairs) {
+    auto finish = [&](Worker& w, int receiver, const Rgb& incident, int64_t pairs) {
       core.RecordIncident(receiver, incident);
       core.PushPull(receiver, core.root(receiver));
-      state.list().Update(receiver, core.UnshotPower(receiver, core.root(receiver)));
+      state.list().Update(receiver, core.UnshotPower(receiver, core.root(receiver)), w.id);
       last_pairs[receiver] = pairs;  // this shot's receivers are distinct
     };
     // Worker 0, between shots: finish the last one, choose the next, make its culling rays.
     auto advance = [&](Worker& w) {
       if (emitter >= 0) {
         core.ClearUnshot(emitter, core.root(emitter));
-        state.list().Update(emitter, 0);
+        state.list().Update(emitter, 0, w.id);
         emitter = -1;
       }
       splits.clear();
@@ -152,7 +152,7 @@ class ElementLevel final : public Variant {
         p.transfer->pairs += w.ctx.counters.element_pairs - pairs_before;
         last = --p.transfer->left == 0;
       }
-      if (last) finish(p.transfer->receiver, p.transfer->incident, p.transfer->pairs);
+      if (last) finish(w, p.transfer->receiver, p.transfer->incident, p.transfer->pairs);
     };
     // A transfer taken from the index: whole, or split into the pool. `expanding` was
     // raised before the index was read; it is lowered once this transfer can no longer
@@ -164,7 +164,7 @@ class ElementLevel final : public Variant {
       if (n == 1 || expected[i] * n <= left) {
         expanding.fetch_sub(1);
         core.Transfer(emitter, copy, receiver, core.root(receiver), w.ctx);
-        finish(receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
+        finish(w, receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
         return;
       }
       w.ctx.incident = {0, 0, 0};
@@ -188,7 +188,7 @@ class ElementLevel final : public Variant {
       expanding.fetch_sub(1);  // too few subtrees to share: run them here
       for (const Solver::ElementPair& p : top)
         core.RefinePair(emitter, receiver, {p.receiver, copy}, w.ctx);
-      finish(receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
+      finish(w, receiver, w.ctx.incident, w.ctx.counters.element_pairs - pairs_before);
     };
     auto take_piece = [&](Piece* p) {
       if (pooled.load(std::memory_order_acquire) == 0) return false;  // no lock while empty

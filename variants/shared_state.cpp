@@ -1,15 +1,17 @@
 // The receive protocol: receiver locks, the emitter lock, lures and the sorted list.
 #include "variants/shared_state.h"
 
+#include <algorithm>
 #include <thread>
 
 namespace hrad {
 
-SharedSortedList::SharedSortedList(int size, QueueKind kind) : kind_(kind), keys_(size) {
+SharedSortedList::SharedSortedList(int size, QueueKind kind, int writers)
+    : kind_(kind), keys_(size), writers_(std::max(1, writers)), deltas_(new Delta[writers_]) {
   for (auto& k : keys_) k.store(0.0, std::memory_order_relaxed);
 }
 
-void SharedSortedList::Update(int id, double key) {
+void SharedSortedList::Update(int id, double key, int writer) {
   if (kind_ == QueueKind::kNaive) {
     std::lock_guard<InstrumentedMutex> lock(lock_);
     const double old = keys_[id].load(std::memory_order_relaxed);
@@ -19,20 +21,19 @@ void SharedSortedList::Update(int id, double key) {
     total_.store(total_.load(std::memory_order_relaxed) + key - old, std::memory_order_relaxed);
     return;
   }
-  const double old = keys_[id].exchange(key, std::memory_order_relaxed);
-  // This thread's slot, the same for its whole life (round robin over the slots).
-  static std::atomic<int> next_slot{0};
-  thread_local const int slot = next_slot.fetch_add(1, std::memory_order_relaxed) % kDeltaSlots;
-  std::atomic<double>& d = deltas_[slot].sum;
-  double t = d.load(std::memory_order_relaxed);
-  while (!d.compare_exchange_weak(t, t + key - old, std::memory_order_relaxed)) {
-  }
+  // Loads and stores, not read-modify-writes: a locked instruction here waited for every
+  // store of the transfer before it to reach the cache (3.8 % of a furnished floor's run on
+  // 2 threads, with the receiver lock's release).
+  const double old = keys_[id].load(std::memory_order_relaxed);
+  keys_[id].store(key, std::memory_order_relaxed);
+  std::atomic<double>& d = deltas_[writer].sum;
+  d.store(d.load(std::memory_order_relaxed) + key - old, std::memory_order_relaxed);
 }
 
 double SharedSortedList::Total() const {
   double t = total_.load(std::memory_order_relaxed);
   if (kind_ != QueueKind::kNaive)
-    for (int i = 0; i < kDeltaSlots; ++i) t += deltas_[i].sum.load(std::memory_order_relaxed);
+    for (int i = 0; i < writers_; ++i) t += deltas_[i].sum.load(std::memory_order_relaxed);
   return t;
 }
 
@@ -40,15 +41,15 @@ void SharedSortedList::Resum() {
   double t = 0;
   for (const auto& k : keys_) t += k.load(std::memory_order_relaxed);
   total_.store(t, std::memory_order_relaxed);
-  for (int i = 0; i < kDeltaSlots; ++i) deltas_[i].sum.store(0, std::memory_order_relaxed);
+  for (int i = 0; i < writers_; ++i) deltas_[i].sum.store(0, std::memory_order_relaxed);
 }
 
 SharedState::SharedState(Solver& core, const VariantOptions& options)
     : core_(core),
       options_(options),
       surfaces_(new Surface[core.patch_count()]),
-      list_(core.patch_count(), options.queue) {
-  for (int i = 0; i < core.patch_count(); ++i) list_.Update(i, core.UnshotPower(i, core.root(i)));
+      list_(core.patch_count(), options.queue, options.threads) {
+  for (int i = 0; i < core.patch_count(); ++i) list_.Update(i, core.UnshotPower(i, core.root(i)), 0);
   list_.Resum();
   initial_unshot_ = list_.Total();
 }
@@ -71,7 +72,7 @@ void SharedState::BeginEmitter(int emitter) {
   // Under its receiver lock: a transfer into it still running finishes first, and every
   // later one sees the flag (receivers test it with the lock held).
   Surface& s = surfaces_[emitter];
-  std::lock_guard<InstrumentedMutex> lock(s.lock);
+  std::lock_guard<InstrumentedSpinLock> lock(s.lock);
   core_.Flush(emitter, core_.root(emitter));  // its subtree is read by the copies
   s.shooting.store(true, std::memory_order_release);
   if (WorkerCounters* w = CurrentWorkerCounters()) {
@@ -151,7 +152,7 @@ bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w) {
   }
   const double power = LurePower(core_, lure);
   {
-    std::lock_guard<InstrumentedMutex> lock(s.pending_lock);
+    std::lock_guard<InstrumentedSpinLock> lock(s.pending_lock);
     s.pending.push_back(lure);
     s.pending_powers.push_back(power);
     AtomicAdd(pending_power_, power);
@@ -179,7 +180,7 @@ void SharedState::ReleaseReceiver(int receiver, Worker& w) {
     std::vector<Lure> pending;
     std::vector<double> powers;
     if (s.pending_count.load(std::memory_order_acquire) > 0) {
-      std::lock_guard<InstrumentedMutex> lock(s.pending_lock);
+      std::lock_guard<InstrumentedSpinLock> lock(s.pending_lock);
       pending.swap(s.pending);
       powers.swap(s.pending_powers);
       s.pending_count.store(0, std::memory_order_release);
@@ -191,7 +192,7 @@ void SharedState::ReleaseReceiver(int receiver, Worker& w) {
     {
       const PhaseScope phase(Phase::kPushPull);
       core_.PushPull(receiver, core_.root(receiver));
-      list_.Update(receiver, core_.UnshotPower(receiver, core_.root(receiver)));
+      list_.Update(receiver, core_.UnshotPower(receiver, core_.root(receiver)), w.id);
     }
     // After the key has them: the total never misses them in between.
     for (double p : powers) AtomicAdd(pending_power_, -p);

@@ -32,12 +32,16 @@ struct Worker {
 // re-inserts the surface in an ordered set under one lock. `optimized`: a receiver stores its
 // key in its own slot without any lock; the emitter is chosen by a scan of the slots when
 // one is needed. The optimized list's total is its keys' sum at the last Resum plus what
-// each thread changed since, on a cache line of the thread's own (one shared total, updated
+// each writer changed since, on a cache line of the writer's own (one shared total, updated
 // after every transfer by every worker, moved its line between the cores each time).
+// Optimized, an update is two plain stores and no locked instruction: a surface's key has
+// one writer at a time (its receiver lock's holder, or at element level the worker that
+// finishes it in that shot), and each writer its own slot.
 class SharedSortedList {
  public:
-  SharedSortedList(int size, QueueKind kind);
-  void Update(int id, double key);
+  // `writers`: the workers that update it, numbered from 0.
+  SharedSortedList(int size, QueueKind kind, int writers);
+  void Update(int id, double key, int writer);
   double Key(int id) const { return keys_[id].load(std::memory_order_relaxed); }
   // The surface with the largest key among those `eligible` says yes to, or -1.
   template <typename Eligible>
@@ -47,14 +51,14 @@ class SharedSortedList {
   void Resum();
 
  private:
-  static constexpr int kDeltaSlots = 64;  // threads share a slot past 64 (still exact)
   struct alignas(64) Delta {
     std::atomic<double> sum{0};
   };
   QueueKind kind_;
   std::vector<std::atomic<double>> keys_;
   std::atomic<double> total_{0};  // naive: the total; optimized: the sum at the last Resum
-  std::unique_ptr<Delta[]> deltas_{new Delta[kDeltaSlots]};  // optimized: changes since, by thread
+  int writers_;
+  std::unique_ptr<Delta[]> deltas_;  // optimized: changes since, by writer
   InstrumentedMutex lock_{LockClass::kSortedList};
   std::set<std::pair<double, int>> ordered_;  // naive only: (-key, id), under lock_
 };
@@ -95,9 +99,9 @@ class SharedState {
 
  private:
   struct Surface {
-    InstrumentedMutex lock{LockClass::kReceiver};
+    InstrumentedSpinLock lock{LockClass::kReceiver};
     std::atomic<bool> shooting{false};
-    InstrumentedMutex pending_lock{LockClass::kPendingLures};
+    InstrumentedSpinLock pending_lock{LockClass::kPendingLures};
     std::vector<Lure> pending;  // under pending_lock
     std::vector<double> pending_powers;  // LurePower of each, under pending_lock
     std::atomic<int> pending_count{0};
