@@ -126,6 +126,7 @@ struct alignas(64) WorkerCounters {
     phase_ = next;
     return previous;
   }
+  Phase phase() const { return phase_; }
 
  private:
   Phase phase_ = Phase::kScheduling;
@@ -142,7 +143,10 @@ void SetCurrentWorkerCounters(WorkerCounters* counters, int worker = 0);
 // over and give back). Outside a measured worker it does nothing.
 class PhaseScope {
  public:
+  // Already in `p` (a scope nested in one of its own phase), it does nothing: the interval
+  // stays whole, one trace event rather than three.
   explicit PhaseScope(Phase p) : w_(CurrentWorkerCounters()) {
+    if (w_ != nullptr && w_->phase() == p) w_ = nullptr;
     if (w_ != nullptr) previous_ = w_->SwitchPhase(p);
   }
   ~PhaseScope() {

@@ -1,7 +1,8 @@
 // `hrad solve … --trace FILE` adds up to the run's own counters, for every variant: per
 // worker its recorded phases and transfers span their cycles (plus at most the waits and
 // copies inside them), one lock event per acquisition with exactly the hold cycles the
-// counters have, one transfer event per transfer, idle at least the idle cycles; a shot's
+// counters have, one transfer event per transfer, a phase never cut where a nested scope of
+// the same phase begins, idle at least the idle cycles; a shot's
 // selection and finish pair up; a cut or foreign file is refused.
 #include <gtest/gtest.h>
 
@@ -59,6 +60,10 @@ TEST_P(TraceAddsUp, ToTheRunsCounters) {
   std::map<int, uint64_t> acquisitions, hold;
   int64_t transfers = 0;
   std::map<uint32_t, int> shots_open;
+  // A phase is one event from entering it to leaving it: a scope nested in one of its own
+  // phase (push/pull inside a receiver's release) does not cut it in pieces.
+  std::vector<std::map<int, uint64_t>> phase_end(threads);
+  int64_t phase_cut = 0;
   for (const TraceEvent& e : t->events) {
     ASSERT_LT(e.worker, threads);
     ASSERT_LE(e.start, e.end);
@@ -69,6 +74,8 @@ TEST_P(TraceAddsUp, ToTheRunsCounters) {
         EXPECT_NE(e.code, static_cast<uint8_t>(Phase::kScheduling));
         EXPECT_NE(e.code, static_cast<uint8_t>(Phase::kTransfer));
         phase_span[e.worker][e.code] += e.end - e.start;
+        if (phase_end[e.worker].count(e.code) && phase_end[e.worker][e.code] == e.start) ++phase_cut;
+        phase_end[e.worker][e.code] = e.end;
         break;
       case TraceKind::kLock:
         ASSERT_LE(e.start, e.mid);
@@ -127,6 +134,7 @@ TEST_P(TraceAddsUp, ToTheRunsCounters) {
     EXPECT_EQ(hold[code], l["hold_cycles"].get<uint64_t>()) << l.dump();
   }
   EXPECT_EQ(transfers, result["stats"]["transfers"].get<int64_t>());
+  EXPECT_EQ(phase_cut, 0) << "phase events that begin where one of the same phase ended";
   for (const auto& [emitter, open] : shots_open)
     EXPECT_EQ(open, 0) << "emitter " << emitter << ": selections and finishes do not pair up";
 
