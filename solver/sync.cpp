@@ -43,15 +43,30 @@ void SetCurrentWorkerCounters(WorkerCounters* counters, int worker) {
     counters->trace = trace::NewBuffer(worker);
 }
 
+namespace {
+// Both clocks when the process started: the TSC's rate is measured over the process's whole
+// life up to the first question, not over a sleep of its own (which added 20 ms to every
+// run's process time: 3 % of a half-second solve, and the speed-ups are taken on the
+// whole process).
+struct ClockMark {
+  std::chrono::steady_clock::time_point time = std::chrono::steady_clock::now();
+  uint64_t cycles = ReadCycles();
+};
+const ClockMark kProcessStart;
+constexpr std::chrono::milliseconds kMinCalibration{20};
+}  // namespace
+
 double CyclesPerSecond() {
   static const double rate = [] {
     using Clock = std::chrono::steady_clock;
-    const auto t0 = Clock::now();
-    const uint64_t c0 = ReadCycles();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // A process asking within 20 ms of its start waits out the rest, as before.
+    if (const auto since = Clock::now() - kProcessStart.time; since < kMinCalibration)
+      std::this_thread::sleep_for(kMinCalibration - since);
     const uint64_t c1 = ReadCycles();
-    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-    return c1 > c0 && s > 0 ? static_cast<double>(c1 - c0) / s : 1e9;
+    const double s = std::chrono::duration<double>(Clock::now() - kProcessStart.time).count();
+    return c1 > kProcessStart.cycles && s > 0
+               ? static_cast<double>(c1 - kProcessStart.cycles) / s
+               : 1e9;
   }();
   return rate;
 }

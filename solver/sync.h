@@ -294,7 +294,8 @@ void WaitForWork(ConditionVariable& cv, Lock& lock, WorkerCounters& w) {
   if (w.trace) w.trace->Add(MakeTraceEvent(TraceKind::kIdle, 0, t0, t0, t1));  // the relock inside it
 }
 
-// Cycles per second of the TSC, measured once against the steady clock (~20 ms).
+// Cycles per second of the TSC, measured once against the steady clock, from the process's
+// start to the first call (at least 20 ms: a process asking sooner waits out the rest).
 double CyclesPerSecond();
 
 }  // namespace hrad
