@@ -227,7 +227,8 @@ int RunSolve(SolveArgs a) {
                            {"lazy_copy", vo.lazy_copy},
                            {"arena", ArenaName(vo.arena)},
                            {"scheduler", vo.scheduler},
-                           {"task_batches", vo.task_batches}};
+                           {"task_batches", vo.task_batches},
+                           {"task_batch_grain", vo.task_batch_grain}};
     run_info["wall_seconds"] = stats.wall_seconds;
     run_info["accounting"] = TimeAccountJson(AccountTime(vstats, CyclesPerSecond()));
     uint64_t bytes = 0;
@@ -369,6 +370,10 @@ int RunScenes() {
   cmd_solve->add_option("--batches", solve.batches,
                         "Transfer level's task manager hands out runs of small transfers, "
                         "sized by measured cost: on or off (one per request, the paper's)")
+      ->capture_default_str();
+  cmd_solve->add_option("--batch-grain", solve.variant_options.task_batch_grain,
+                        "With batches: how many times a visit's measured cost the transfers "
+                        "it takes must cost, in [1, 1e6]")
       ->capture_default_str();
   cmd_solve->add_option("--pin", solve.pin, "Thread pinning: none, compact or scatter")
       ->capture_default_str();

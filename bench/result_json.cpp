@@ -74,6 +74,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"queue", QueueName(run.options.queue)},
                  {"scheduler", run.options.scheduler},
                  {"task_batches", run.options.task_batches},
+                 {"task_batch_grain", run.options.task_batch_grain},
                  {"pin", run.pin},
                  {"order", o.order},
                  {"epsilon", o.epsilon},

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "bench/sim_trace.h"
+#include "variants/task_batches.h"
 #include "solver/sync.h"
 
 namespace hrad {
@@ -444,6 +445,7 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     w.queue = o.value("queue", "");
     w.lures = o.value("lures", true);
     w.batches = o.value("task_batches", false);  // traces before batches: one per visit
+    w.batch_grain = o.value("task_batch_grain", kTaskBatchGrain);
     w.scheduler = o.value("scheduler", "");
     w.arena = o.value("arena", "");
     w.traced_queue = w.queue;

@@ -164,7 +164,7 @@ class TransferProtocol final : public SimProtocol {
         me.visit = me.visit > 0 ? me.visit + (cost - me.visit) / 8 : cost;
       }
       me.waited = false;
-      const int n = TaskBatchSize(queue_.size(), refill_, me.visit, transfer_cycles_);
+      const int n = TaskBatchSize(queue_.size(), refill_, me.visit, transfer_cycles_, w_.batch_grain);
       for (int k = 0; k < n; ++k) {
         me.batch.push_back(queue_.front());
         queue_.pop_front();

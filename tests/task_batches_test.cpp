@@ -33,6 +33,8 @@ TEST(TaskBatches, SizedSoThatAVisitCostsAGrainOfItsWork) {
   EXPECT_EQ(TaskBatchSize(3, 2, 100, 10), 1);
   EXPECT_EQ(TaskBatchSize(1, 1, 100, 10), 1);
   EXPECT_EQ(TaskBatchSize(0, 2, 100, 10), 1);
+  // Another grain: a visit at most a fifth of its work, 5 x 100 / 10 = 50.
+  EXPECT_EQ(TaskBatchSize(1000, 2, 100, 10, 5), 50);
 }
 
 int64_t TaskManagerAcquisitions(const nlohmann::json& run) {
@@ -44,6 +46,9 @@ int64_t TaskManagerAcquisitions(const nlohmann::json& run) {
 // A furnished room's many small transfers (a few microseconds each) on two workers: with
 // batches the task manager is visited far less often than twice a transfer, and the run
 // does the same work as without (the shots and mesh within the concurrent runs' spread).
+// The batched run asks for a grain of 1000: at the default 20 the sizes follow measured
+// costs, and on a loaded machine (a test beside it) visits are cheap, uncontended, and one
+// or two transfers each are what the rule wants (1.1 M sections for 1.1 M transfers seen).
 TEST(TaskBatches, FewerVisitsForTheSameWork) {
   const fs::path dir = fs::path(::testing::TempDir()) / "task_batches";
   fs::create_directories(dir);
@@ -53,7 +58,8 @@ TEST(TaskBatches, FewerVisitsForTheSameWork) {
   nlohmann::json on, off;
   for (const bool batches : {true, false}) {
     const fs::path out = dir / (batches ? "on.json" : "off.json");
-    const testing::CommandRun r = Hrad(solve + out.string() + (batches ? "" : " --batches off"));
+    const testing::CommandRun r =
+        Hrad(solve + out.string() + (batches ? " --batch-grain 1000" : " --batches off"));
     ASSERT_EQ(r.status, 0) << r.output;
     (batches ? on : off) = ReadJson(out);
   }
@@ -62,7 +68,8 @@ TEST(TaskBatches, FewerVisitsForTheSameWork) {
   const int64_t transfers_on = on["stats"]["transfers"], transfers_off = off["stats"]["transfers"];
   // Without batches: a section to take each transfer and one to hand it back.
   EXPECT_GE(TaskManagerAcquisitions(off), 2 * transfers_off);
-  EXPECT_LT(TaskManagerAcquisitions(on), transfers_on);
+  EXPECT_EQ(on["config"]["task_batch_grain"], 1000);
+  EXPECT_LT(TaskManagerAcquisitions(on), transfers_on / 4);
   const double shots_on = on["stats"]["shooting_iterations"],
                shots_off = off["stats"]["shooting_iterations"];
   EXPECT_NEAR(shots_on / shots_off, 1.0, 0.05);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -103,9 +104,12 @@ TEST_P(TraceAddsUp, ToTheRunsCounters) {
     const json& c = result["threads"][w];
     const double clock = c["busy_cycles"].get<double>() + c["idle_task_cycles"].get<double>();
     // Recording an event costs cycles the counters charge to the phase it happens in (a
-    // transfer's own event is written after its end is read): up to 500 cycles an event.
-    const double slack =
-        1e-3 * clock + 1e5 + 500.0 * t->header["events_per_worker"][w].get<double>();
+    // transfer's own event is written after its end is read): up to 500 cycles an event, and
+    // a new 8 MiB chunk's first touch (page faults and zeroing, a few ms on a loaded VM: the
+    // stealing case once fell 2.2 M cycles short with 500 an event alone).
+    const double events = t->header["events_per_worker"][w].get<double>();
+    const double chunks = std::ceil(events * sizeof(TraceEvent) / (8.0 * (1 << 20)));
+    const double slack = 1e-3 * clock + 1e5 + 500.0 * events + 2.5e7 * chunks;
     auto phase = [&](Phase p) { return c["phase_cycles"][PhaseName(p)].get<double>(); };
     // Every event lies within the worker's clock.
     EXPECT_LE(static_cast<double>(last[w] - first[w]),

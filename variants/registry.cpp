@@ -96,6 +96,8 @@ bool ParseQueue(const std::string& name, QueueKind* kind) {
 std::string VariantOptions::Validate() const {
   if (threads < 1 || threads > 1024) return "threads must be in [1, 1024], got " + std::to_string(threads);
   if (!SchedulerRegistry::Create(scheduler)) return SchedulerRefuses(scheduler, "");
+  if (!(task_batch_grain >= 1 && task_batch_grain <= 1e6))
+    return "--batch-grain must be in [1, 1e6], got " + std::to_string(task_batch_grain);
   return "";
 }
 

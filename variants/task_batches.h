@@ -9,7 +9,8 @@
 
 namespace hrad {
 
-// A visit costs at most 1/kTaskBatchGrain of the work it takes.
+// A visit costs at most 1/grain of the work it takes; the default grain
+// (VariantOptions::task_batch_grain, `--batch-grain`).
 inline constexpr double kTaskBatchGrain = 20;
 // The largest batch.
 inline constexpr int kMaxTaskBatch = 256;
@@ -19,9 +20,10 @@ inline constexpr int kMaxTaskBatch = 256;
 // transfers that the visit is a grain of their work, at most half a fair share of what is
 // queued (guided self-scheduling: a shot's last transfers still spread over the workers), at
 // least one.
-inline int TaskBatchSize(size_t queued, int workers, double visit_cycles, double transfer_cycles) {
+inline int TaskBatchSize(size_t queued, int workers, double visit_cycles, double transfer_cycles,
+                         double grain_share = kTaskBatchGrain) {
   if (queued <= 1 || !(visit_cycles > 0) || !(transfer_cycles > 0)) return 1;
-  const double grain = std::ceil(kTaskBatchGrain * visit_cycles / transfer_cycles);
+  const double grain = std::ceil(grain_share * visit_cycles / transfer_cycles);
   const size_t fair = queued / (2 * static_cast<size_t>(std::max(1, workers)));
   const double n = std::min({grain, static_cast<double>(fair), static_cast<double>(kMaxTaskBatch)});
   return n < 1 ? 1 : static_cast<int>(n);

@@ -68,7 +68,8 @@ bool TaskManager::Next(Worker& w, std::vector<Task>* batch, double visit_cycles)
   batch->clear();
   for (;;) {
     if (Batches() && !queue_.empty()) {
-      const int n = TaskBatchSize(queue_.size(), refill_, visit_cycles, transfer_cycles_);
+      const int n = TaskBatchSize(queue_.size(), refill_, visit_cycles, transfer_cycles_,
+                                  state_.options().task_batch_grain);
       batch->assign(queue_.begin(), queue_.begin() + n);
       queue_.erase(queue_.begin(), queue_.begin() + n);
       in_flight_ += n;

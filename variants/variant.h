@@ -32,6 +32,8 @@ struct VariantOptions {
   // The task manager hands out runs of small transfers sized by measured cost (with lures;
   // variants/task_manager.h); off: one transfer per request, the paper's protocol.
   bool task_batches = true;
+  // How many times a visit's own cost a batch's transfers must take (`--batch-grain`).
+  double task_batch_grain = 20;  // = kTaskBatchGrain
 
   std::string Validate() const;
 };
