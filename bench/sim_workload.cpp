@@ -8,7 +8,6 @@
 #include <unordered_map>
 
 #include "bench/sim_trace.h"
-#include "variants/task_batches.h"
 #include "solver/sync.h"
 
 namespace hrad {

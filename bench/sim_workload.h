@@ -19,6 +19,7 @@
 
 #include "bench/trace_file.h"
 #include "solver/sync.h"
+#include "variants/task_batches.h"
 
 namespace hrad {
 
@@ -61,7 +62,7 @@ struct SimWorkload {
   std::string variant, scene, queue, scheduler, arena, traced_queue, hrad_version;
   bool lures = true;
   bool batches = false;  // the task manager's batches (transfer level; variants/task_manager.h)
-  double batch_grain = 20;  // their grain (VariantOptions::task_batch_grain)
+  double batch_grain = kTaskBatchGrain;  // their grain (VariantOptions::task_batch_grain)
   int traced_threads = 1;
   int patches = 0;
   double cycles_per_second = 0;

@@ -188,7 +188,7 @@ class TraceScope {
 // A test-and-test-and-set lock whose release is a plain store: no locked instruction (on
 // x86, no wait for the store buffer to drain) at the end of a critical section. Waiters spin
 // briefly, then yield. For locks held a few microseconds at most and rarely waited for: the
-// receivers' (with lures, only ever tried but by the emitter's begin and finish).
+// receivers' (with lures, only tried, except by an emitter's begin and finish).
 class SpinLock {
  public:
   bool try_lock() {

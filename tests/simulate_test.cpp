@@ -448,8 +448,9 @@ TEST_P(SimulateReal, ReplaysItsOwnRun) {
     const int64_t simulated =
         sim["configurations"][0]["locks"]["task_manager"]["acquisitions"].get<int64_t>();
     if (run["config"]["task_batches"] != true || run["config"]["lures"] != true ||
-        run["config"]["task_batch_grain"].get<double>() >= 1e6)
+        run["config"]["task_batch_grain"].get<double>() >= 1e6) {
       EXPECT_EQ(simulated, traced);
+    }
     EXPECT_EQ(sim["configurations"][0]["transfers"], run["stats"]["transfers"]);
   }
 }

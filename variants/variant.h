@@ -11,6 +11,7 @@
 #include "solver/shooting.h"
 #include "solver/solver.h"
 #include "solver/sync.h"
+#include "variants/task_batches.h"
 
 namespace hrad {
 
@@ -33,7 +34,7 @@ struct VariantOptions {
   // variants/task_manager.h); off: one transfer per request, the paper's protocol.
   bool task_batches = true;
   // How many times a visit's own cost a batch's transfers must take (`--batch-grain`).
-  double task_batch_grain = 20;  // = kTaskBatchGrain
+  double task_batch_grain = kTaskBatchGrain;
 
   std::string Validate() const;
 };
