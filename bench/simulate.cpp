@@ -91,7 +91,7 @@ class TransferProtocol final : public SimProtocol {
         }
         if (w_.batches && !me.batch.empty()) {
           const double mean = static_cast<double>(cycles) / static_cast<double>(me.batch.size());
-          transfer_cycles_ = transfer_cycles_ > 0 ? transfer_cycles_ + (mean - transfer_cycles_) / 8 : mean;
+          transfer_cycles_ = MovingCost(transfer_cycles_, mean);
         }
         me.batch.clear();
         me.since = e.now(p);
@@ -161,7 +161,7 @@ class TransferProtocol final : public SimProtocol {
       // one's taking, and the two sections (idle waits and shot work left out).
       if (!me.waited && me.since > 0) {
         const double cost = static_cast<double>(e.now(p) - me.since + 2 * w_.section_cycles);
-        me.visit = me.visit > 0 ? me.visit + (cost - me.visit) / 8 : cost;
+        me.visit = MovingCost(me.visit, cost);
       }
       me.waited = false;
       const int n = TaskBatchSize(queue_.size(), refill_, me.visit, transfer_cycles_, w_.batch_grain);

@@ -15,6 +15,12 @@ inline constexpr double kTaskBatchGrain = 20;
 // The largest batch.
 inline constexpr int kMaxTaskBatch = 256;
 
+// The moving averages the rule reads (a worker's visit cost, the transfers' mean cost), in
+// the run and in its simulation alike: a step of 1/8 towards each sample; the first is taken.
+inline double MovingCost(double average, double sample) {
+  return average > 0 ? average + (sample - average) / 8 : sample;
+}
+
 // The batch for a queue of `queued` transfers on `workers` workers, when a visit costs
 // `visit_cycles` and a transfer `transfer_cycles` on average (0: not measured yet): enough
 // transfers that the visit is a grain of their work, at most half a fair share of what is

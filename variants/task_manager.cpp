@@ -117,7 +117,7 @@ void TaskManager::Done(Worker& w, const std::vector<Task>& batch, uint64_t cycle
     }
     if (Batches() && !batch.empty()) {
       const double mean = static_cast<double>(cycles) / static_cast<double>(batch.size());
-      transfer_cycles_ = transfer_cycles_ > 0 ? transfer_cycles_ + (mean - transfer_cycles_) / 8 : mean;
+      transfer_cycles_ = MovingCost(transfer_cycles_, mean);
     }
   }
   for (const int e : finished) {  // outside the lock, one at a time
@@ -153,7 +153,7 @@ int64_t RunTaskManager(TransferRun& run, Scheduler& policy) {
       const uint64_t t3 = ReadCycles(), work3 = shot_work();
       const uint64_t own = (t1 - t0) + (t3 - t2), other = (work1 - work0) + (work3 - work2);
       const double cost = own > other ? static_cast<double>(own - other) : 0.0;
-      visit = visit > 0 ? visit + (cost - visit) / 8 : cost;
+      visit = MovingCost(visit, cost);
       run.clock.Maybe(run.probe, run.state, tasks.shots());
     }
   });
