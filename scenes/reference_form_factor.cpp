@@ -55,6 +55,12 @@ bool Inside(const std::vector<P2>& poly, P2 p, double tol) {
   return true;
 }
 
+// The unit vector a quarter turn counter-clockwise from d.
+P2 Left(P2 d) {
+  const double len = std::hypot(d.x, d.y);
+  return len == 0 ? P2{0, 0} : P2{-d.y / len, d.x / len};
+}
+
 // Parameters t in (0, 1) where segment ab crosses the edges of poly.
 void Crossings(P2 a, P2 b, const std::vector<P2>& poly, std::vector<double>& ts) {
   const P2 d = b - a;
@@ -122,14 +128,34 @@ double VisibleFormFactor(const Vec3& x, const Vec3& nx, const ConvexPolygon& emi
   for (const Vec3& p : emitter.v) region.push_back(to2(p));
   region = ClipPolygon(region, [&](P2 p) { return Dot(nx, to3(p) - x); });
   if (region.size() < 3) return 0;
-  // Each occluder's shadow on the emitter's plane, seen from x: the part of the occluder
-  // between the two planes, projected from x.
+  // The planes through x and each edge of the region grown by half about its centre,
+  // oriented to keep the centre's side: the pyramid of segments from x to that larger
+  // region. Each occluder's shadow on the emitter's plane, seen from x, is the part of the
+  // occluder inside it (and between the two planes), projected from x. Only the region's
+  // part of a shadow matters, and without the pyramid an occluder reaching x's tangent
+  // plane (a wall meeting the receiver) projects to points up to 1e12 times the scene
+  // away, where the boundary walk's tolerances mean nothing. Grown, so that the edges the
+  // pyramid cuts stay outside the region instead of on its edges.
+  P2 c2{0, 0};
+  for (const P2& p : region) c2 = c2 + p;
+  c2 = c2 * (1.0 / static_cast<double>(region.size()));
+  const Vec3 centre = to3(c2);
+  std::vector<Vec3> sides;
+  for (size_t i = 0; i < region.size(); ++i) {
+    const P2 a = c2 + (region[i] - c2) * 1.5, b = c2 + (region[(i + 1) % region.size()] - c2) * 1.5;
+    const Vec3 n = Cross(to3(a) - x, to3(b) - x);
+    sides.push_back(Dot(n, centre - x) >= 0 ? n : n * -1.0);
+  }
   std::vector<std::vector<P2>> holes;
   for (const ConvexPolygon& occ : occluders) {
     std::vector<Vec3> part = occ.v;
     part = ClipPolygon(part, [&](const Vec3& p) { return Dot(ne, p - o) - 1e-12 * hx; });
     part = ClipPolygon(part, [&](const Vec3& p) { return hx * (1 - 1e-12) - Dot(ne, p - o); });
     part = ClipPolygon(part, [&](const Vec3& p) { return Dot(nx, p - x) - 1e-12 * scale; });
+    for (const Vec3& n : sides) {
+      if (part.size() < 3) break;
+      part = ClipPolygon(part, [&](const Vec3& p) { return Dot(n, p - x); });
+    }
     if (part.size() < 3) continue;
     std::vector<P2> shadow;
     for (const Vec3& p : part) shadow.push_back(to2(x + (p - x) * (hx / (hx - Dot(ne, p - o)))));
@@ -140,7 +166,7 @@ double VisibleFormFactor(const Vec3& x, const Vec3& nx, const ConvexPolygon& emi
   }
   // The boundary of region minus the union of the holes: region edges outside every hole,
   // and hole edges (reversed) inside the region and outside the other holes.
-  const double tol = 1e-13 * scale;
+  const double tol = 1e-13 * scale, side_step = 1e-9 * scale;
   double sum = 0;
   std::vector<double> ts;
   auto add_pieces = [&](P2 a, P2 b, int own_hole) {
@@ -153,9 +179,23 @@ double VisibleFormFactor(const Vec3& x, const Vec3& nx, const ConvexPolygon& emi
       if (ts[k + 1] - ts[k] <= 0) continue;
       const P2 m = a + (b - a) * (0.5 * (ts[k] + ts[k + 1]));
       if (own_hole >= 0 && !Inside(region, m, tol)) continue;
+      // Whether the piece bounds the visible part is decided a step to its left, on the side
+      // it faces (the region's inside; a hole's outside, its edges being walked reversed):
+      // where two holes meet along an edge, the midpoint lies on the other's edge and the
+      // test there turns on rounding.
+      const P2 q = m + Left(b - a) * side_step;
+      if (own_hole >= 0 && !Inside(region, q, 0)) continue;
+      // Two holes on the same side of one edge (a table side's shadow within its top's) both
+      // face it the same way; the first of them counts it. Counted by both, a box of six
+      // faces let 13 % too much light past it in one test and all but 2 % in another.
+      const P2 q_in = m - Left(b - a) * side_step;
       bool covered = false;
-      for (size_t j = 0; j < holes.size() && !covered; ++j)
-        covered = static_cast<int>(j) != own_hole && Inside(holes[j], m, 0);
+      for (size_t j = 0; j < holes.size() && !covered; ++j) {
+        const int jj = static_cast<int>(j);
+        covered = jj != own_hole &&
+                  (Inside(holes[j], q, 0) || (own_hole >= 0 && jj < own_hole && Inside(holes[j], q_in, 0) &&
+                                              !Inside(holes[j], m, tol)));
+      }
       if (covered) continue;
       sum += EdgeTerm(x, nx, to3(a + (b - a) * ts[k]), to3(a + (b - a) * ts[k + 1]));
     }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -76,6 +77,55 @@ TEST(ReferenceFormFactor, TriangleReceiverCoversHalfTheSquare) {
   EXPECT_NEAR(t.value, FfParallel(1, 1, 1), 1e-6);
 }
 
+// The six faces of an axis-aligned box.
+std::vector<ConvexPolygon> BoxFaces(double x0, double x1, double y0, double y1, double z0, double z1) {
+  return {RectZ(x0, x1, y0, y1, z1, true),
+          RectZ(x0, x1, y0, y1, z0, false),
+          {{{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}}},
+          {{{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}},
+          {{{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}},
+          {{{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}}}};
+}
+
+TEST(ReferenceFormFactor, BoxCastsTheShadowOfItsSilhouette) {
+  // Seen from a point above the emitter, a box's shadow is that of its silhouette: the
+  // convex hull of its projected corners, here as one polygon just above the emitter. The
+  // faces' shadows meet along edges, some on the same side of one (a side's shadow inside
+  // the top's): before, both counted that edge and the box took all but 2 % of the light.
+  const Vec3 x{0.8, 0.6, 2}, nx{0, 0, -1};
+  const ConvexPolygon floor = RectZ(0, 1, 0, 1, 0, true);
+  const double x0 = 0.3, x1 = 0.7, y0 = 0.2, y1 = 0.9, z0 = 0.5, z1 = 0.6, h = 0.01;
+  struct P {
+    double u, v;
+  };
+  std::vector<P> pts;
+  for (double px : {x0, x1})
+    for (double py : {y0, y1})
+      for (double pz : {z0, z1}) {
+        const double t = (x.z - h) / (x.z - pz);
+        pts.push_back({x.x + (px - x.x) * t, x.y + (py - x.y) * t});
+      }
+  std::sort(pts.begin(), pts.end(), [](P a, P b) { return a.u < b.u || (a.u == b.u && a.v < b.v); });
+  auto turn = [](P o, P a, P b) { return (a.u - o.u) * (b.v - o.v) - (a.v - o.v) * (b.u - o.u); };
+  std::vector<P> hull;  // Andrew's monotone chain
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t base = hull.size();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const P q = pts[pass == 0 ? i : pts.size() - 1 - i];
+      while (hull.size() >= base + 2 && turn(hull[hull.size() - 2], hull.back(), q) <= 0) hull.pop_back();
+      hull.push_back(q);
+    }
+    hull.pop_back();
+  }
+  ConvexPolygon silhouette;
+  for (const P& q : hull) silhouette.v.push_back({q.u, q.v, h});
+  const double box = VisibleFormFactor(x, nx, floor, BoxFaces(x0, x1, y0, y1, z0, z1));
+  const double top = VisibleFormFactor(x, nx, floor, {RectZ(x0, x1, y0, y1, z1, true)});
+  EXPECT_NEAR(box, VisibleFormFactor(x, nx, floor, {silhouette}), 1e-9 * box);
+  EXPECT_LT(box, top);  // the side facing x adds to the top's shadow
+  EXPECT_GT(box, 0.9 * top);
+}
+
 struct OccluderCase {
   const char* name;
   std::vector<ConvexPolygon> occluders;
@@ -106,7 +156,16 @@ INSTANTIATE_TEST_SUITE_P(
         OccluderCase{"tilted", {Tilted()}},
         OccluderCase{"pair",
                      {RectZ(0.1, 0.5, 0.2, 0.6, 0.3, true), RectZ(0.3, 0.8, 0.4, 0.9, 0.6, false)}},
-        OccluderCase{"touching", {{{{0.2, 0.5, 0}, {0.8, 0.5, 0}, {0.8, 0.5, 0.4}, {0.2, 0.5, 0.4}}}}}),
+        OccluderCase{"touching", {{{{0.2, 0.5, 0}, {0.8, 0.5, 0}, {0.8, 0.5, 0.4}, {0.2, 0.5, 0.4}}}}},
+        // Faces whose shadows meet along edges.
+        OccluderCase{"box", BoxFaces(0.3, 0.7, 0.2, 0.9, 0.4, 0.6)},
+        // A wall through both planes beside the pair: it blocks nothing, but it reaches every
+        // receiver point's tangent plane, where its projection runs off to infinity.
+        OccluderCase{"box_and_wall", [] {
+                       auto o = BoxFaces(0.3, 0.7, 0.2, 0.9, 0.4, 0.6);
+                       o.push_back({{{1.0, -1, -0.5}, {1.0, 2, -0.5}, {1.0, 2, 1.5}, {1.0, -1, 1.5}}});
+                       return o;
+                     }()}),
     [](const ::testing::TestParamInfo<OccluderCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
