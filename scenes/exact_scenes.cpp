@@ -47,6 +47,13 @@ std::vector<ConvexPolygon> Occluders(const std::string& kind) {
   if (kind == "offset") return {rect_z(0.45, 0.95, 0.1, 0.6, 0.4)};
   if (kind == "strip") return {rect_z(-1, 2, 0.3, 0.7, 0.5)};
   if (kind == "pair") return {rect_z(0.1, 0.5, 0.2, 0.6, 0.3), rect_z(0.3, 0.8, 0.4, 0.9, 0.6)};
+  if (kind == "grille") {
+    // Eight bars 0.04 wide across the pair, 0.2 above the receiver: a blind whose shadow
+    // stripes are as far apart as the nodes of a refined receiver element.
+    std::vector<ConvexPolygon> bars;
+    for (int k = 0; k < 8; ++k) bars.push_back(rect_z(-1, 2, (k + 0.5) / 8 - 0.02, (k + 0.5) / 8 + 0.02, 0.2));
+    return bars;
+  }
   if (kind == "tilted") {
     // A 0.5 square about (0.5, 0.5, 0.5), turned 30 degrees about the x axis.
     const double c = std::cos(std::numbers::pi / 6), s = std::sin(std::numbers::pi / 6);
@@ -57,8 +64,8 @@ std::vector<ConvexPolygon> Occluders(const std::string& kind) {
     // A wall standing on the receiver across its middle, 0.4 high.
     return {ConvexPolygon{{{0.2, 0.5, 0}, {0.8, 0.5, 0}, {0.8, 0.5, 0.4}, {0.2, 0.5, 0.4}}}};
   }
-  throw SceneError({}, "parameter 'occluder' must be centred, offset, strip, pair, tilted or "
-                       "touching, got '" + kind + "'");
+  throw SceneError({}, "parameter 'occluder' must be centred, offset, strip, pair, grille, "
+                       "tilted or touching, got '" + kind + "'");
 }
 
 Scene OccludedPlates(const SceneParameters& params) {
@@ -141,7 +148,7 @@ std::vector<BuiltinScene> ExactAnswerScenes() {
       "exact answer by the reference cubature (scenes/reference_form_factor.h)",
       {{"occluder", "centred",
         "centred (0.5 square at mid-height), offset, strip (across the whole pair), pair (two "
-        "overlapping squares), tilted (30 degrees) or touching (a wall standing on the receiver)"},
+        "overlapping squares), grille (eight bars 0.04 wide, 0.2 above the receiver), tilted (30 degrees) or touching (a wall standing on the receiver)"},
        {"scale", "1", "every length multiplied by this"}},
       OccludedPlates};
   occluded.exact = [](const SceneParameters& p) {

@@ -2,7 +2,9 @@
 // partial, with what the rays may have missed), the node pairs the oracle weighs, and the
 // jittered estimates a link is gathered with.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "solver/check.h"
 #include "solver/kernel.h"
@@ -24,6 +26,93 @@ void StratumPoint(Shape shape, int k, double u, double v, double* s, double* t) 
   *s = kCorner[k][0] + sign * u;
   *t = kCorner[k][1] + sign * v;
 }
+
+namespace {
+
+// The cells of an element's quadrature nodes: a partition of the reference domain, each
+// cell holding its node, from which DenseVisibility casts a node's rays. A parallelogram's
+// product rule has cells as wide as the 1D weights (so a cell's measure is its node's
+// weight); a triangle's rule is not a product, so its cells are the 64 children of the
+// third level, each given to the nearest node (a cell's measure then differs from its
+// node's weight by up to a third, which matters only where visibility differs between
+// cells, and there far less than the node's point value does).
+struct NodeCells {
+  Shape shape = Shape::kParallelogram;
+  int n1 = 0;                          // parallelogram: nodes per side
+  double edge[kMaxPoints + 1] = {};    // parallelogram: the 1D cells' bounds
+  std::vector<std::array<double, 6>> pieces[kMaxPoints];  // triangle: (o, a, b) per child
+
+  // A point of node p's cell from (u, v), uniform in [0, 1)^2 (a triangle's child picked
+  // by the bits `pick`): uniform over the cell.
+  void Sample(int p, double u, double v, uint64_t pick, double* s, double* t) const {
+    if (shape != Shape::kTriangle) {
+      const int i = p / n1, j = p % n1;
+      *s = edge[i] + (edge[i + 1] - edge[i]) * u;
+      *t = edge[j] + (edge[j + 1] - edge[j]) * v;
+      return;
+    }
+    const auto& c = pieces[p][pick % pieces[p].size()];
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    *s = c[0] + u * c[2] + v * c[4];
+    *t = c[1] + u * c[3] + v * c[5];
+  }
+};
+
+NodeCells MakeCells(Shape shape, const RuleTable& rt) {
+  NodeCells c;
+  c.shape = shape;
+  if (shape != Shape::kTriangle) {
+    while ((c.n1 + 1) * (c.n1 + 1) <= rt.n) ++c.n1;
+    HRAD_CHECK_EQ(c.n1 * c.n1, rt.n);
+    for (int i = 0; i < c.n1; ++i) {
+      double wi = 0;
+      for (int j = 0; j < c.n1; ++j) wi += rt.points[i * c.n1 + j].w;
+      c.edge[i + 1] = c.edge[i] + wi;
+    }
+    return c;
+  }
+  std::vector<std::array<double, 6>> level = {{0, 0, 1, 0, 0, 1}}, next;
+  for (int l = 0; l < 3; ++l) {
+    next.clear();
+    for (const auto& p : level) {
+      const double ha[2] = {0.5 * p[2], 0.5 * p[3]}, hb[2] = {0.5 * p[4], 0.5 * p[5]};
+      next.push_back({p[0], p[1], ha[0], ha[1], hb[0], hb[1]});
+      next.push_back({p[0] + ha[0], p[1] + ha[1], ha[0], ha[1], hb[0], hb[1]});
+      next.push_back({p[0] + hb[0], p[1] + hb[1], ha[0], ha[1], hb[0], hb[1]});
+      next.push_back({p[0] + ha[0] + hb[0], p[1] + ha[1] + hb[1], -ha[0], -ha[1], -hb[0], -hb[1]});
+    }
+    level.swap(next);
+  }
+  for (const auto& p : level) {
+    const double cs = p[0] + (p[2] + p[4]) / 3, ct = p[1] + (p[3] + p[5]) / 3;
+    int best = 0;
+    double best_d = 1e300;
+    for (int k = 0; k < rt.n; ++k) {
+      const double ds = cs - rt.points[k].s, dt = ct - rt.points[k].t;
+      if (ds * ds + dt * dt < best_d) best_d = ds * ds + dt * dt, best = k;
+    }
+    c.pieces[best].push_back(p);
+  }
+  for (int k = 0; k < rt.n; ++k) HRAD_CHECK_MSG(!c.pieces[k].empty(), "a triangle node without a cell");
+  return c;
+}
+
+const NodeCells& CellsOf(Shape shape, const RuleTable& rt) {
+  static const std::array<NodeCells, 3> square = {
+      MakeCells(Shape::kParallelogram, TableFor(Shape::kParallelogram, 1)),
+      MakeCells(Shape::kParallelogram, TableFor(Shape::kParallelogram, 2)),
+      MakeCells(Shape::kParallelogram, TableFor(Shape::kParallelogram, 3))};
+  static const std::array<NodeCells, 3> triangle = {
+      MakeCells(Shape::kTriangle, TableFor(Shape::kTriangle, 1)),
+      MakeCells(Shape::kTriangle, TableFor(Shape::kTriangle, 2)),
+      MakeCells(Shape::kTriangle, TableFor(Shape::kTriangle, 3))};
+  for (int o = 0; o < 3; ++o)
+    if (&rt == &TableFor(shape, o + 1)) return shape == Shape::kTriangle ? triangle[o] : square[o];
+  HRAD_CHECK_MSG(false, "no node cells for this rule");
+  return square[0];
+}
+
+}  // namespace
 
 void TransferKernel::ClassifyVisibility(int emitter, PairSamples& ps) {
   ps.sight = Sight::kClear;
@@ -188,40 +277,48 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
 
 void TransferKernel::DenseVisibility(int emitter, const PairSamples& ps, int side,
                                      double* vis) const {
-  // From each node of `side` (0: the receiver's, 1: the emitter's), a 4 x 4 stratified grid
-  // on the other element, jittered per (node, element pair) by a hash of the elements'
-  // positions: deterministic, and never aligned with the nodes (an aligned grid biases every
-  // penumbra by half a sample, at every level of refinement). Each sample weighs by the
-  // kernel and, seen from the receiver, by the emitter's unshot radiosity there: where the
-  // emitter is bright and where it is hidden are not independent (a handle lit on its upper
-  // half under a desk top), and an unweighted share misses that by tens of per cent.
+  // For each node of `side` (0: the receiver's, 1: the emitter's), 16 rays from points of
+  // the node's cell (NodeCells) to a 4 x 4 stratified grid on the other element, jittered
+  // per (node, element pair) by a hash of the elements' positions: deterministic, and never
+  // aligned with the nodes. An aligned grid biases every penumbra by half a sample, at every
+  // level of refinement. Rays from the node itself see a shadow narrower than the node
+  // spacing whole or not at all, the same way at every link onto the element: the grille of
+  // occluded-plates stayed 0.24-0.31 % off at order 1 from epsilon 1e-4 down, and 0.16 % at
+  // order 3 and epsilon 1e-6. Each sample weighs by the kernel and by the emitter's unshot
+  // radiosity at its emitter end: where the emitter is bright and where it is hidden are not
+  // independent (a handle lit on its upper half under a desk top), and an unweighted share
+  // misses that by tens of per cent.
   constexpr int kGrid = 4;
   const PatchGeometry& here = side == 0 ? gr_ : *ps.ge;
   const PatchGeometry& there = side == 0 ? *ps.ge : gr_;
+  const ElementFrame& fh = side == 0 ? ps.fr : ps.fe;
   const ElementFrame& ft = side == 0 ? ps.fe : ps.fr;
-  const Vec3* nodes = side == 0 ? ps.xs : ps.ys;
-  const int n = side == 0 ? ps.P : ps.Q;
+  const NodeCells& cells = CellsOf(here.shape, side == 0 ? tr_ : *ps.te);
   const uint64_t pair_seed =
       HashElement(HashElement(receiver_ * (side == 0 ? 0x51ull : 0x77ull) + emitter, *ps.r), *ps.e);
+  const int n = side == 0 ? ps.P : ps.Q;
   for (int p = 0; p < n; ++p) {
     Segment segs[kGrid * kGrid];
     double w[kGrid * kGrid];
     int m = 0;
     uint64_t h = SplitMix64(pair_seed + p);
     for (int k = 0; k < kGrid * kGrid; ++k) {
-      h = SplitMix64(h);
-      double s = ((k % kGrid) + UnitFromBits(h)) / kGrid;
-      h = SplitMix64(h);
-      double t = ((k / kGrid) + UnitFromBits(h)) / kGrid;
-      if (there.shape == Shape::kTriangle && s + t > 1) s = 1 - s, t = 1 - t;  // fold: area-preserving
-      const Vec3 y = ft.Point(s, t);
-      double gk = PointKernel(nodes[p], here.normal, y, there.normal, s_.r2_min_);
-      if (gk == 0) continue;
-      if (side == 0) {
-        gk *= EmitterWeight(ps, s, t);
-        if (gk == 0) continue;
+      double u[4];
+      for (double& x : u) {
+        h = SplitMix64(h);
+        x = UnitFromBits(h);
       }
-      segs[m] = {nodes[p], y};
+      double s = ((k % kGrid) + u[0]) / kGrid, t = ((k / kGrid) + u[1]) / kGrid;
+      if (there.shape == Shape::kTriangle && s + t > 1) s = 1 - s, t = 1 - t;  // fold: area-preserving
+      h = SplitMix64(h);
+      double hs, ht;
+      cells.Sample(p, u[2], u[3], h, &hs, &ht);
+      const Vec3 x = fh.Point(hs, ht), y = ft.Point(s, t);
+      double gk = PointKernel(x, here.normal, y, there.normal, s_.r2_min_);
+      if (gk == 0) continue;
+      gk *= side == 0 ? EmitterWeight(ps, s, t) : EmitterWeight(ps, hs, ht);
+      if (gk == 0) continue;
+      segs[m] = {x, y};
       w[m++] = gk;
     }
     uint8_t hit[kGrid * kGrid];

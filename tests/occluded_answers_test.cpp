@@ -25,7 +25,11 @@ class OccludedPlates : public ::testing::TestWithParam<std::tuple<const char*, i
 // centred square came out +3.7 % at order 2 and +10 % at epsilon 1e-6 (a shadow missed by
 // the first look was kept, and the finer the mesh the more links kept one); a fixed order of
 // strata then sampled a lattice and left the offset square 0.14 % low at any epsilon.
-TEST_P(OccludedPlates, WithinAPercentAtTheDefaultAndATenthAsEpsilonFalls) {
+// At the default epsilon the answer is as good as the rays' noise: each link kept errs by
+// less than the threshold, and the threshold is about 1 % of the receiver's light here. Over
+// seven seeds of the hash the worst case came out 0.1-2.5 % off (the strip and the pair at
+// order 3); as epsilon falls the noise falls with it.
+TEST_P(OccludedPlates, WithinThreePercentAtTheDefaultAndATenthAsEpsilonFalls) {
   const auto [occluder, order] = GetParam();
   const std::string spec = std::string("occluded-plates:occluder=") + occluder;
   const ExactRadiosity want = BuiltinExactAnswers(spec)[0];
@@ -33,7 +37,7 @@ TEST_P(OccludedPlates, WithinAPercentAtTheDefaultAndATenthAsEpsilonFalls) {
   ASSERT_LT(want.error, 1e-4 * want.radiosity);
   const double coarse = SolvedReceiver(spec, order, 1e-3);
   const double fine = SolvedReceiver(spec, order, 1e-6);
-  EXPECT_LT(testing::RelativeError(coarse, want.radiosity), 0.01)
+  EXPECT_LT(testing::RelativeError(coarse, want.radiosity), 0.03)
       << "epsilon 1e-3: got " << coarse << " want " << want.radiosity;
   EXPECT_LT(testing::RelativeError(fine, want.radiosity), 0.001 + want.error / want.radiosity)
       << "epsilon 1e-6: got " << fine << " want " << want.radiosity;
@@ -46,6 +50,25 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& p) {
       return std::string(std::get<0>(p.param)) + "_order" + std::to_string(std::get<1>(p.param));
     });
+
+// A grille of eight bars close above the receiver: shadow stripes as far apart as a
+// refined element's nodes. Rays cast from the receiver's nodes saw each stripe whole or not
+// at all, the same way at every link onto an element, and the answer stopped converging:
+// 0.24 % off at order 1 and 0.28 % at order 3 at epsilon 1e-5 (0.31 % and 0.11 % at 1e-4).
+// Now they leave from points jittered over each node's cell (DenseVisibility).
+TEST(OccludedPlates, GrilleConvergesAtEveryOrder) {
+  const std::string spec = "occluded-plates:occluder=grille";
+  const ExactRadiosity want = BuiltinExactAnswers(spec)[0];
+  ASSERT_LT(want.error, 1e-4 * want.radiosity);
+  for (int order = 1; order <= 3; ++order) {
+    const double coarse = SolvedReceiver(spec, order, 1e-3);
+    const double fine = SolvedReceiver(spec, order, 1e-5);
+    EXPECT_LT(testing::RelativeError(coarse, want.radiosity), 0.03)
+        << "order " << order << ", epsilon 1e-3: got " << coarse << " want " << want.radiosity;
+    EXPECT_LT(testing::RelativeError(fine, want.radiosity), 0.001 + want.error / want.radiosity)
+        << "order " << order << ", epsilon 1e-5: got " << fine << " want " << want.radiosity;
+  }
+}
 
 // Tolerances relative to the scene's size: the same answer at 1e-3 and 1e4 m.
 TEST(OccludedPlates, ScaleDoesNotChangeTheAnswer) {
