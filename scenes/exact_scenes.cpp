@@ -51,7 +51,10 @@ std::vector<ConvexPolygon> Occluders(const std::string& kind) {
     // Eight bars 0.04 wide across the pair, 0.2 above the receiver: a blind whose shadow
     // stripes are as far apart as the nodes of a refined receiver element.
     std::vector<ConvexPolygon> bars;
-    for (int k = 0; k < 8; ++k) bars.push_back(rect_z(-1, 2, (k + 0.5) / 8 - 0.02, (k + 0.5) / 8 + 0.02, 0.2));
+    for (int k = 0; k < 8; ++k) {
+      const double y = (k + 0.5) / 8;
+      bars.push_back(rect_z(-1, 2, y - 0.02, y + 0.02, 0.2));
+    }
     return bars;
   }
   if (kind == "tilted") {
@@ -148,7 +151,8 @@ std::vector<BuiltinScene> ExactAnswerScenes() {
       "exact answer by the reference cubature (scenes/reference_form_factor.h)",
       {{"occluder", "centred",
         "centred (0.5 square at mid-height), offset, strip (across the whole pair), pair (two "
-        "overlapping squares), grille (eight bars 0.04 wide, 0.2 above the receiver), tilted (30 degrees) or touching (a wall standing on the receiver)"},
+        "overlapping squares), grille (eight bars 0.04 wide, 0.2 above the receiver), tilted "
+        "(30 degrees) or touching (a wall standing on the receiver)"},
        {"scale", "1", "every length multiplied by this"}},
       OccludedPlates};
   occluded.exact = [](const SceneParameters& p) {

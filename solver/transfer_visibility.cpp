@@ -93,7 +93,8 @@ NodeCells MakeCells(Shape shape, const RuleTable& rt) {
     }
     c.pieces[best].push_back(p);
   }
-  for (int k = 0; k < rt.n; ++k) HRAD_CHECK_MSG(!c.pieces[k].empty(), "a triangle node without a cell");
+  for (int k = 0; k < rt.n; ++k)
+    HRAD_CHECK_MSG(!c.pieces[k].empty(), "a triangle node without a cell");
   return c;
 }
 

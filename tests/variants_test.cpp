@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <future>
 #include <map>
+#include <utility>
 #include <thread>
 
 #include "scenes/builtin.h"
@@ -228,6 +229,22 @@ const Outcome& Reference(const std::string& scene_name) {
                                              "sequential", VariantOptions{}, "reference");
 }
 
+// The sequential solve stopped after exactly `shots` shots. A run in the sequential order
+// stops by convergence, and whether the last shot falls before or after the limit is decided
+// by float rounding, which the order of parallel sums changes: the element variant on the
+// office once stopped at 456 shots against 457, 1.03 % fewer links, the last shot's.
+const Outcome& ReferenceAtShots(const std::string& scene_name, int64_t shots) {
+  static std::map<std::pair<std::string, int64_t>, Outcome> cache;
+  const auto key = std::make_pair(scene_name, shots);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  SolveOptions so = OptionsFor(scene_name);
+  so.convergence = 1 - 1e-12;
+  so.max_shots = shots;
+  return cache[key] =
+             RunWithWatchdog(SceneNamed(scene_name), so, "sequential", VariantOptions{}, "reference");
+}
+
 // The same work (issue 13): a run that shoots in the sequential order (one worker under the
 // paper's scheduler, or the element variant, which parallelises inside each transfer) makes
 // the sequential mesh: element and link counts within 1 %. A reordered run refines each
@@ -331,7 +348,11 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
         RunWithWatchdog(scene, so, c.variant, vo, c.variant + "/" + c.scheduler + "/" + c.mech.name);
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
-    ExpectSameWork(c, scene_name, got, ref);
+    const int64_t shots = got.stats.solve.shooting_iterations;
+    ExpectSameWork(c, scene_name, got,
+                   SameOrder(c) && shots != ref.stats.solve.shooting_iterations
+                       ? ReferenceAtShots(scene_name, shots)
+                       : ref);
     ExpectTimeAddsUp(got.stats, scene_name + " " + c.variant + "/" + c.scheduler);
     if (scene_name == "office") {
       ExpectOfficeAgrees(got, ref);
