@@ -25,27 +25,6 @@ constexpr int kMaxNearDepth = 4;
 constexpr double kQuickNearShare = 1e-3;
 constexpr int kQuickNearDepth = 2;
 
-// A sub-domain of an element's reference domain: point = o + u a + v b for (u, v) in the
-// reference square or triangle; `share` of the reference measure.
-struct QuadCell {
-  double o[2], a[2], b[2];
-  double share;
-};
-
-// The four children of a cell, like the element's own (quadrants, or three corner triangles
-// and the rotated middle one).
-void ChildCells(Shape shape, const QuadCell& c, QuadCell* kids) {
-  const double ha[2] = {0.5 * c.a[0], 0.5 * c.a[1]}, hb[2] = {0.5 * c.b[0], 0.5 * c.b[1]};
-  const double q = 0.25 * c.share;
-  kids[0] = {{c.o[0], c.o[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
-  kids[1] = {{c.o[0] + ha[0], c.o[1] + ha[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
-  kids[2] = {{c.o[0] + hb[0], c.o[1] + hb[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
-  if (shape == Shape::kTriangle)
-    kids[3] = {{c.o[0] + ha[0] + hb[0], c.o[1] + ha[1] + hb[1]}, {-ha[0], -ha[1]}, {-hb[0], -hb[1]}, q};
-  else
-    kids[3] = {{c.o[0] + ha[0] + hb[0], c.o[1] + ha[1] + hb[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
-}
-
 // The integral over the cell of f (kChannels values at reference point (s, t)) by the rule.
 template <typename F>
 void RuleOnCell(const RuleTable& t, const QuadCell& c, F& f, double* out) {
@@ -81,6 +60,18 @@ void Adaptive(Shape shape, const RuleTable& t, F& f, const QuadCell& c, const do
 }
 
 }  // namespace
+
+void ChildCells(Shape shape, const QuadCell& c, QuadCell* kids) {
+  const double ha[2] = {0.5 * c.a[0], 0.5 * c.a[1]}, hb[2] = {0.5 * c.b[0], 0.5 * c.b[1]};
+  const double q = 0.25 * c.share;
+  kids[0] = {{c.o[0], c.o[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
+  kids[1] = {{c.o[0] + ha[0], c.o[1] + ha[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
+  kids[2] = {{c.o[0] + hb[0], c.o[1] + hb[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
+  if (shape == Shape::kTriangle)
+    kids[3] = {{c.o[0] + ha[0] + hb[0], c.o[1] + ha[1] + hb[1]}, {-ha[0], -ha[1]}, {-hb[0], -hb[1]}, q};
+  else
+    kids[3] = {{c.o[0] + ha[0] + hb[0], c.o[1] + ha[1] + hb[1]}, {ha[0], ha[1]}, {hb[0], hb[1]}, q};
+}
 
 // Projects the incident radiosity H onto the receiver's basis,
 // proj[c][i] = integral over r of phi_i(x) H(x) dx, and adds rho * proj to its gather.

@@ -28,6 +28,16 @@ const RuleTable& TableFor(Shape shape, int order);
 // The element's corners, counter-clockwise; returns 3 or 4.
 int ElementCorners(Shape shape, const ElementFrame& f, Vec3* c);
 
+// A sub-domain of an element's reference domain: point = o + u a + v b for (u, v) in the
+// reference square or triangle; `share` of the reference measure.
+struct QuadCell {
+  double o[2], a[2], b[2];
+  double share;
+};
+// The four children of a cell, like the element's own (quadrants, or three corner triangles
+// and the rotated middle one).
+void ChildCells(Shape shape, const QuadCell& c, QuadCell* kids);
+
 // A hash of an element's place in its patch, for deterministic jitter.
 inline uint64_t HashElement(uint64_t h, const Element& e) {
   uint64_t s, t;

@@ -40,7 +40,7 @@ struct NodeCells {
   Shape shape = Shape::kParallelogram;
   int n1 = 0;                          // parallelogram: nodes per side
   double edge[kMaxPoints + 1] = {};    // parallelogram: the 1D cells' bounds
-  std::vector<std::array<double, 6>> pieces[kMaxPoints];  // triangle: (o, a, b) per child
+  std::vector<QuadCell> pieces[kMaxPoints];  // triangle: the children given to each node
 
   // A point of node p's cell from (u, v), uniform in [0, 1)^2 (a triangle's child picked
   // by the bits `pick`): uniform over the cell.
@@ -53,8 +53,8 @@ struct NodeCells {
     }
     const auto& c = pieces[p][pick % pieces[p].size()];
     if (u + v > 1) u = 1 - u, v = 1 - v;
-    *s = c[0] + u * c[2] + v * c[4];
-    *t = c[1] + u * c[3] + v * c[5];
+    *s = c.o[0] + u * c.a[0] + v * c.b[0];
+    *t = c.o[1] + u * c.a[1] + v * c.b[1];
   }
 };
 
@@ -71,20 +71,18 @@ NodeCells MakeCells(Shape shape, const RuleTable& rt) {
     }
     return c;
   }
-  std::vector<std::array<double, 6>> level = {{0, 0, 1, 0, 0, 1}}, next;
+  std::vector<QuadCell> level = {{{0, 0}, {1, 0}, {0, 1}, 1.0}}, next;
   for (int l = 0; l < 3; ++l) {
     next.clear();
-    for (const auto& p : level) {
-      const double ha[2] = {0.5 * p[2], 0.5 * p[3]}, hb[2] = {0.5 * p[4], 0.5 * p[5]};
-      next.push_back({p[0], p[1], ha[0], ha[1], hb[0], hb[1]});
-      next.push_back({p[0] + ha[0], p[1] + ha[1], ha[0], ha[1], hb[0], hb[1]});
-      next.push_back({p[0] + hb[0], p[1] + hb[1], ha[0], ha[1], hb[0], hb[1]});
-      next.push_back({p[0] + ha[0] + hb[0], p[1] + ha[1] + hb[1], -ha[0], -ha[1], -hb[0], -hb[1]});
+    for (const QuadCell& p : level) {
+      QuadCell kids[kChildren];
+      ChildCells(Shape::kTriangle, p, kids);
+      next.insert(next.end(), kids, kids + kChildren);
     }
     level.swap(next);
   }
-  for (const auto& p : level) {
-    const double cs = p[0] + (p[2] + p[4]) / 3, ct = p[1] + (p[3] + p[5]) / 3;
+  for (const QuadCell& p : level) {
+    const double cs = p.o[0] + (p.a[0] + p.b[0]) / 3, ct = p.o[1] + (p.a[1] + p.b[1]) / 3;
     int best = 0;
     double best_d = 1e300;
     for (int k = 0; k < rt.n; ++k) {
