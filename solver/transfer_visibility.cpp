@@ -96,7 +96,8 @@ NodeCells MakeCells(Shape shape, const RuleTable& rt) {
   return c;
 }
 
-const NodeCells& CellsOf(Shape shape, const RuleTable& rt) {
+// The cells of TableFor(shape, order)'s nodes, built once.
+const NodeCells& CellsOf(Shape shape, int order) {
   static const std::array<NodeCells, 3> square = {
       MakeCells(Shape::kParallelogram, TableFor(Shape::kParallelogram, 1)),
       MakeCells(Shape::kParallelogram, TableFor(Shape::kParallelogram, 2)),
@@ -105,10 +106,7 @@ const NodeCells& CellsOf(Shape shape, const RuleTable& rt) {
       MakeCells(Shape::kTriangle, TableFor(Shape::kTriangle, 1)),
       MakeCells(Shape::kTriangle, TableFor(Shape::kTriangle, 2)),
       MakeCells(Shape::kTriangle, TableFor(Shape::kTriangle, 3))};
-  for (int o = 0; o < 3; ++o)
-    if (&rt == &TableFor(shape, o + 1)) return shape == Shape::kTriangle ? triangle[o] : square[o];
-  HRAD_CHECK_MSG(false, "no node cells for this rule");
-  return square[0];
+  return shape == Shape::kTriangle ? triangle[order - 1] : square[order - 1];
 }
 
 }  // namespace
@@ -292,7 +290,7 @@ void TransferKernel::DenseVisibility(int emitter, const PairSamples& ps, int sid
   const PatchGeometry& there = side == 0 ? *ps.ge : gr_;
   const ElementFrame& fh = side == 0 ? ps.fr : ps.fe;
   const ElementFrame& ft = side == 0 ? ps.fe : ps.fr;
-  const NodeCells& cells = CellsOf(here.shape, side == 0 ? tr_ : *ps.te);
+  const NodeCells& cells = CellsOf(here.shape, s_.options_.order);
   const uint64_t pair_seed =
       HashElement(HashElement(receiver_ * (side == 0 ? 0x51ull : 0x77ull) + emitter, *ps.r), *ps.e);
   const int n = side == 0 ? ps.P : ps.Q;
