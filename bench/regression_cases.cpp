@@ -2,7 +2,8 @@
 //
 // Top level: "description", "repetitions", "time_limit_seconds", "rules" (any of
 // RegressionRules' fields by name) and "cases", a list of objects with "name", "what" and
-// either "scene" (+ "args", "variant", "threads", "against", "cachegrind") or "micro".
+// either "scene" (+ "args", "variant", "threads", "against", "cachegrind", "order_seeds") or
+// "micro".
 #include "bench/regression_cases.h"
 
 #include <algorithm>
@@ -25,8 +26,9 @@ using nlohmann::json;
 
 const std::set<std::string> kTopKeys = {"description", "repetitions", "time_limit_seconds", "rules",
                                         "cases"};
-const std::set<std::string> kCaseKeys = {"name",    "what",    "scene", "args",      "variant",
-                                         "threads", "against", "micro", "cachegrind"};
+const std::set<std::string> kCaseKeys = {"name",    "what",    "scene",      "args",
+                                         "variant", "threads", "against",    "micro",
+                                         "cachegrind", "order_seeds"};
 
 std::string Join(const std::set<std::string>& names) {
   std::string out;
@@ -126,7 +128,7 @@ class Parser {
     if (micro == scene)
       Fail(p, "expected exactly one of \"scene\" (a solve) and \"micro\" (a kernel)");
     if (micro) {
-      for (const char* k : {"args", "variant", "threads", "against", "cachegrind"})
+      for (const char* k : {"args", "variant", "threads", "against", "cachegrind", "order_seeds"})
         if (c.contains(k)) Fail(JsonPointerChild(p, k), "not a key of a micro case");
       rc.kind = CaseKind::kMicro;
       rc.micro = String(c["micro"], JsonPointerChild(p, "micro"));
@@ -160,6 +162,16 @@ class Parser {
       rc.cachegrind = c["cachegrind"].get<bool>();
     }
     const bool parallel = rc.variant != "sequential";
+    if (c.contains("order_seeds")) {
+      const std::string q = JsonPointerChild(p, "order_seeds");
+      if (parallel) Fail(q, "only a sequential case has order seeds");
+      const json& a = c["order_seeds"];
+      if (!a.is_array()) Fail(q, "expected a list of integers");
+      for (size_t i = 0; i < a.size(); ++i)
+        rc.order_seeds.push_back(Integer(a[i], JsonPointerChild(q, i), 1, 1 << 30));
+      for (const std::string& arg : rc.solve_args)
+        if (arg == "--order-seed") Fail(q, "the case's args already set --order-seed");
+    }
     if (!parallel) {
       if (c.contains("against"))
         Fail(JsonPointerChild(p, "against"), "only parallel cases have a sequential case");

@@ -33,6 +33,9 @@ struct RegressionCase {
   std::string against;     // kParallel: the sequential case with the same scene and args
   std::string micro;       // kMicro: the benchmark's name (a regex anchored by the check)
   bool cachegrind = true;  // kSequential: also measure instructions
+  // kSequential: `--order-seed` values solved once each (untimed). A parallel case that
+  // shoots in another order is held to the element counts of these reorderings too.
+  std::vector<int> order_seeds;
 };
 
 // Judging rules, stated in the cases file so that the baseline and the report carry them.
@@ -43,7 +46,8 @@ struct RegressionRules {
   double time_ratio = 1.5;              // normalised time and speed-up: fail beyond this ratio
   double parallel_energy = 1e-3;        // energy gained by a parallel run beyond sequential's
   double parallel_answer = 0.01;        // power-weighted answer deviation from sequential
-  double parallel_elements = 0.01;      // element count's share off sequential's
+  double parallel_elements = 0.01;      // element count's share off sequential's (or off the
+                                        // range of its order seeds' counts)
 };
 
 struct RegressionCases {

@@ -226,15 +226,24 @@ class Comparer {
   void Invariants(const std::string& name, const json& c, const json* b) {
     const json& inv = c.at("invariants");
     const std::string against = c.value("against", std::string());
+    // The sequential case's order seeds, when it has them, widen the element check.
+    std::string seeds;
+    if (const auto it = now_.find("cases"); it != now_.end() && it->contains(against))
+      if (const auto o = (*it)[against].find("order_seed_elements");
+          o != (*it)[against].end() && o->contains("seeds"))
+        for (const json& seed : (*o)["seeds"])
+          seeds += (seeds.empty() ? "" : ", ") + std::to_string(seed.get<int>());
     const std::tuple<const char*, const char*, double> checks[] = {
         {"energy_created", "energy created vs sequential", rules_.parallel_energy},
         {"answer_deviation", "answer vs sequential", rules_.parallel_answer},
         {"elements_share", "elements vs sequential", rules_.parallel_elements}};
     for (const auto& [key, signal, limit] : checks) {
       const double v = inv.value(key, INFINITY);
+      const bool elements = std::string_view(key) == "elements_share";
       Row(name, signal, "≤ " + Number(limit), Number(v), "",
           v <= limit ? Verdict::kOk : Verdict::kFail,
-          "against " + against + " in this run, worst of the repetitions");
+          "against " + against + (elements && !seeds.empty() ? " and its order seeds " + seeds : "") +
+              " in this run, worst of the repetitions");
     }
     if (b == nullptr || !b->contains("counters")) return;
     for (const char* k : {"elements", "transfers", "shooting_iterations"}) {

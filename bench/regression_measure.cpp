@@ -70,6 +70,7 @@ struct CaseState {
   json counters;
   std::vector<std::string> nondeterministic;  // counters that moved between runs
   double worst_energy = -INFINITY, worst_answer = 0, worst_elements = 0;
+  std::vector<double> seed_elements;  // kSequential: elements of each order seed's solve
   json instructions;
   std::string instructions_skipped;
 };
@@ -98,6 +99,7 @@ class Measurer {
         Progress("round %d/%d, %s (%d/%d)", round + 1, cases_.repetitions, s.c->name.c_str(), ++k,
                  solves);
         if (s.error.empty()) TimedRun(s);
+        if (round == 0 && s.error.empty()) SeedRuns(s);
       }
     }
     const CachegrindStage stage = MakeCachegrindStage();
@@ -263,6 +265,25 @@ class Measurer {
     if (s.c->kind == CaseKind::kParallel) Invariants(s, *result);
   }
 
+  // The sequential case reordered (its order seeds), once each and untimed: the element
+  // counts that a parallel case shooting in another order is held to as well.
+  void SeedRuns(CaseState& s) {
+    for (int seed : s.c->order_seeds) {
+      Progress("%s, order seed %d", s.c->name.c_str(), seed);
+      std::vector<std::string> argv = SolveArgv(*s.c, "seed");
+      argv.insert(argv.end(), {"--order-seed", std::to_string(seed)});
+      fs::remove(Scratch(*s.c, "seed.json"));
+      const ChildResult r = RunChild(argv, cases_.time_limit_seconds);
+      const std::optional<json> result =
+          r.ok() ? ReadJsonFile(Scratch(*s.c, "seed.json")) : std::nullopt;
+      if (!result || !result->contains("stats")) {
+        s.error = QuotedCommand(argv) + ": " + (r.ok() ? "wrote no result JSON" : r.Reason());
+        return;
+      }
+      s.seed_elements.push_back(result->at("stats").value("elements", 0.0));
+    }
+  }
+
   void Invariants(CaseState& s, const json& result) {
     const CaseState* seq = nullptr;
     for (const CaseState& o : states_)
@@ -281,9 +302,13 @@ class Measurer {
       return;
     }
     s.worst_answer = std::max(s.worst_answer, d->power_weighted_mean);
-    const double el = seq->result["stats"].value("elements", 0.0);
-    const double mine = result["stats"].value("elements", 0.0);
-    s.worst_elements = std::max(s.worst_elements, el > 0 ? std::fabs(mine - el) / el : 0.0);
+    // Elements: off the sequential count, or off the range its reorderings span (a shot
+    // order the variant's concurrency changes moves a 784-element mesh by a subdivision or
+    // two, as reordering the sequential solver does).
+    s.worst_elements = std::max(
+        s.worst_elements, ElementsOffShare(result["stats"].value("elements", 0.0),
+                                           seq->result["stats"].value("elements", 0.0),
+                                           seq->seed_elements));
   }
 
   void CachegrindRun(CaseState& s, const std::vector<std::string>& program) {
@@ -366,6 +391,8 @@ class Measurer {
       j["normalized_time"] = calibration > 0 ? wall / calibration : 0.0;
     }
     if (c.kind == CaseKind::kSequential) j["nondeterministic"] = s.nondeterministic;
+    if (!c.order_seeds.empty())
+      j["order_seed_elements"] = {{"seeds", c.order_seeds}, {"elements", s.seed_elements}};
     if (c.kind == CaseKind::kParallel) {
       j["against"] = c.against;
       j["invariants"] = {{"energy_created", s.worst_energy},
@@ -404,6 +431,14 @@ json RegressionMachine(const RegressionSetup& setup) {
 
 json MeasureRegression(const RegressionCases& cases, const RegressionSetup& setup) {
   return Measurer(cases, setup).Run();
+}
+
+double ElementsOffShare(double elements, double sequential,
+                        const std::vector<double>& seed_elements) {
+  double lo = sequential, hi = sequential;
+  for (double e : seed_elements) lo = std::min(lo, e), hi = std::max(hi, e);
+  const double off = elements < lo ? lo - elements : elements > hi ? elements - hi : 0.0;
+  return sequential > 0 ? off / sequential : 0.0;
 }
 
 json WorkCounters(const json& result) {

@@ -36,6 +36,12 @@ nlohmann::json RegressionMachine(const RegressionSetup& setup);
 //  "cases": {name: {...}}}. A case that fails to run carries "error" and no signals.
 nlohmann::json MeasureRegression(const RegressionCases& cases, const RegressionSetup& setup);
 
+// A parallel run's element count off its sequential case's, as a share of that count: 0
+// within the range that count and its order seeds' counts span, else the distance to the
+// nearer end of it.
+double ElementsOffShare(double elements, double sequential,
+                        const std::vector<double>& seed_elements);
+
 // The work counters the check compares exactly, from one `hrad solve` result JSON:
 // scene size, elements, leaves, links, transfers, element pairs, subdivisions, rays,
 // shots, and the energy account per channel.

@@ -40,7 +40,8 @@ class RegressCommand : public ::testing::Test {
       "rules": {"time_ratio": 100, "parallel_answer": 0.05, "parallel_energy": 0.01},
       "cases": [
         {"name": "cornell-small", "scene": "cornell",
-         "args": ["--order", "1", "--epsilon", "1e-2", "--convergence", "0.9"]},
+         "args": ["--order", "1", "--epsilon", "1e-2", "--convergence", "0.9"],
+         "order_seeds": [1, 2]},
         {"name": "cornell-transfer-2", "scene": "cornell",
          "args": ["--order", "1", "--epsilon", "1e-2", "--convergence", "0.9"],
          "variant": "transfer", "threads": 2, "against": "cornell-small"}
@@ -75,6 +76,11 @@ TEST_F(RegressCommand, WritesABaselineWithItsReason) {
   EXPECT_GT(c["instructions"]["instructions"].get<double>(), 1e7);
   EXPECT_GT(c["normalized_time"].get<double>(), 0);
   EXPECT_GT(b["cases"]["cornell-transfer-2"]["speedup"].get<double>(), 0);
+  // The order seeds' solves, whose element counts widen the parallel case's element rule.
+  const json& seeds = c["order_seed_elements"];
+  EXPECT_EQ(seeds["seeds"], json::array({1, 2}));
+  ASSERT_EQ(seeds["elements"].size(), 2u);
+  for (const json& e : seeds["elements"]) EXPECT_GT(e.get<double>(), 0);
 }
 
 TEST_F(RegressCommand, UnchangedCodePasses) {

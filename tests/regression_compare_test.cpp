@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "bench/regression_cases.h"
+#include "bench/regression_measure.h"
 
 namespace hrad {
 namespace {
@@ -201,6 +202,17 @@ TEST(RegressionRules, ParallelInvariantsAreCheckedCountersOnlyReported) {
   EXPECT_EQ(r.Failures(), 1);
 }
 
+// The element invariant: off the sequential count, or off the range its order seeds span.
+TEST(RegressionRules, ElementsAreHeldToTheSequentialCountOrItsReorderings) {
+  EXPECT_DOUBLE_EQ(ElementsOffShare(784, 784, {}), 0);
+  EXPECT_NEAR(ElementsOffShare(776, 784, {}), 8.0 / 784, 1e-15);
+  EXPECT_NEAR(ElementsOffShare(800, 784, {}), 16.0 / 784, 1e-15);
+  EXPECT_DOUBLE_EQ(ElementsOffShare(780, 784, {780, 784, 784}), 0);
+  EXPECT_NEAR(ElementsOffShare(776, 784, {780, 784, 784}), 4.0 / 784, 1e-15);
+  EXPECT_NEAR(ElementsOffShare(792, 784, {780, 788}), 4.0 / 784, 1e-15);
+  EXPECT_DOUBLE_EQ(ElementsOffShare(10, 0, {}), 0);  // nothing to compare with
+}
+
 TEST(RegressionRules, MarkdownHasTheTableAndTheOutcome) {
   const json base = Measurement({{"seq", Sequential(1e9)}});
   const RegressionReport r =
@@ -230,9 +242,12 @@ TEST(RegressionCasesFile, ParsesCasesAndRules) {
           "cases": [{"name": "a", "scene": "cornell", "args": ["--order", "1"]},
                     {"name": "b", "scene": "cornell", "args": ["--order", "1"], "variant": "transfer",
                      "threads": 2, "against": "a"},
-                    {"name": "m", "micro": "fixed/link"}]})",
+                    {"name": "m", "micro": "fixed/link"},
+                    {"name": "s", "scene": "cornell", "order_seeds": [1, 5]}]})",
       "cases.json", ::testing::TempDir());
-  ASSERT_EQ(c.cases.size(), 3u);
+  ASSERT_EQ(c.cases.size(), 4u);
+  EXPECT_TRUE(c.cases[0].order_seeds.empty());
+  EXPECT_EQ(c.cases[3].order_seeds, (std::vector<int>{1, 5}));
   EXPECT_EQ(c.repetitions, 2);
   EXPECT_DOUBLE_EQ(c.rules.instruction_threshold, 0.01);
   EXPECT_DOUBLE_EQ(c.rules.time_ratio, 1.5);
@@ -245,7 +260,25 @@ TEST(RegressionCasesFile, BadInputIsLocated) {
   EXPECT_EQ(
       CasesError("{\"cases\": [\n  {\"name\": \"a\", \"scene\": \"cornell\", \"colour\": 1}]}"),
       "cases.json:2:47: /cases/0/colour: unknown key (case keys: against, args, cachegrind, micro, "
-      "name, scene, threads, variant, what)");
+      "name, order_seeds, scene, threads, variant, what)");
+  EXPECT_NE(CasesError(R"({"cases": [{"name": "a", "scene": "cornell"},
+                          {"name": "b", "scene": "cornell", "variant": "emitter", "threads": 2,
+                           "against": "a", "order_seeds": [1]}]})")
+                .find("only a sequential case has order seeds"),
+            std::string::npos);
+  EXPECT_NE(CasesError(R"({"cases": [{"name": "a", "scene": "cornell", "order_seeds": [0]}]})")
+                .find("/cases/0/order_seeds/0: expected an integer in [1,"),
+            std::string::npos);
+  EXPECT_NE(CasesError(R"({"cases": [{"name": "a", "scene": "cornell", "order_seeds": 3}]})")
+                .find("expected a list of integers"),
+            std::string::npos);
+  EXPECT_NE(CasesError(R"({"cases": [{"name": "a", "scene": "cornell",
+                          "args": ["--order-seed", "2"], "order_seeds": [1]}]})")
+                .find("already set --order-seed"),
+            std::string::npos);
+  EXPECT_NE(CasesError(R"({"cases": [{"name": "m", "micro": "x", "order_seeds": [1]}]})")
+                .find("not a key of a micro case"),
+            std::string::npos);
   EXPECT_NE(
       CasesError(R"({"cases": [{"name": "a", "scene": "no-such-scene"}]})").find("unknown scene"),
       std::string::npos);
