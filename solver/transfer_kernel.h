@@ -138,11 +138,11 @@ class TransferKernel {
   // (copy on demand), else creates them by push. Every solve shoots from a copy (lazy or
   // deep), so these children are scratch: not mesh, not counted by the element budget.
   void EnsureEmitterChildren(Element* e, const PatchGeometry& g, const ElementLayout& l) const;
-  // The emitter element has finer detail below it: its own children, or (lazy copy) its
-  // source's, which its unshot energy still records.
-  bool EmitterExpandable(const PairSamples& ps) const {
-    return !ps.e->IsLeaf() || (ctx_.emitter_source != nullptr && EmitterDetailNorm(ps) > 0);
-  }
+  // The emitter element has finer detail below it, in its own subtree or (lazy copy) its
+  // source's, which its unshot energy records. Not whether the copy has children yet:
+  // children pushed by an earlier pair carry only the element's polynomial, and which pairs
+  // ran before on a copy depends on the schedule (each element-variant worker has its own).
+  bool EmitterExpandable(const PairSamples& ps) const { return EmitterDetailNorm(ps) > 0; }
   // L2 norm of what the emitter element's polynomial misses of its subtree's unshot
   // radiosity (Parseval, from unshot_energy); 0 below float rounding of the stored energy.
   double EmitterDetailNorm(const PairSamples& ps) const;

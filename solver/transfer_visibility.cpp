@@ -201,11 +201,12 @@ double TransferKernel::EmitterWeight(const PairSamples& ps, double s, double t) 
   const Element* leaf = ps.e;
   const ElementLayout& l = *ps.le;
   const Shape shape = ps.ge->shape;
-  if (!ps.e->IsLeaf() || (ctx_.emitter_source != nullptr && EmitterDetailNorm(ps) > 0)) {
-    // Patch coordinates of the element's point; its own subtree, or (lazy copy) the source's.
+  if (EmitterExpandable(ps)) {
+    // Patch coordinates of the element's point; its own subtree, or (lazy copy) the source's
+    // whole hierarchy: a copy's leaves may not be materialized down to the source's.
     const double scale = static_cast<double>(ps.e->sign) / static_cast<double>(1ull << ps.e->level);
     const double ps_ = ps.e->s0 + s * scale, pt = ps.e->t0 + t * scale;
-    const Element* from = ps.e->IsLeaf() ? ctx_.emitter_source : ps.e;
+    const Element* from = ctx_.emitter_source != nullptr ? ctx_.emitter_source : ps.e;
     leaf = FindLeaf(from, shape, l, ps_, pt);
     PatchToElement(*leaf, ps_, pt, &s, &t);
   } else if (!ps.emitter_varies) {

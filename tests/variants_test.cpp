@@ -55,12 +55,12 @@ const Mechanisms kMechanisms[] = {
     {"no_batches", true, true, ArenaKind::kThread, QueueKind::kOptimized, false},
 };
 
-// Whether variant `v` uses the setting: the element variant copies no emitter and locks no
-// receiver across transfers (of the mechanisms it uses only the arena,
+// Whether variant `v` uses the setting: the element variant locks no receiver across
+// transfers, so has no lures (it uses the emitter copies, the arenas and the sorted list,
 // variants/element_level.cpp); only the transfer level has a task manager to batch.
 bool Uses(const std::string& v, const Mechanisms& m) {
   if (!m.task_batches && v != "transfer") return false;
-  return v != "element" || (m.lazy_copy && m.lures && m.queue == QueueKind::kOptimized);
+  return v != "element" || m.lures;
 }
 
 // Beside the schedulers: the library arenas.
@@ -247,7 +247,7 @@ const Outcome& ReferenceAtShots(const std::string& scene_name, int64_t shots) {
 
 // The same work (issue 13): a run that shoots in the sequential order (one worker under the
 // paper's scheduler, or the element variant, which parallelises inside each transfer) makes
-// the sequential mesh: element and link counts within 1 %. A reordered run refines each
+// the sequential mesh and answer: equal element and link counts. A reordered run refines each
 // shot by a different unshot radiosity; its counts are held to the spread that reordering
 // the sequential solver alone gives (SolveOptions::order_seed 1-3), widened by what
 // concurrent shots add. Measured at 2-8 threads on the 2-core VM: on the office (388
@@ -290,11 +290,16 @@ void ExpectSameWork(const Case& c, const std::string& scene_name, const Outcome&
   const double want_links = ref.stats.solve.counters.links;
   const std::string what = scene_name + ", " + std::to_string(got.stats.solve.shooting_iterations) +
                            " shots against " + std::to_string(ref.stats.solve.shooting_iterations);
-  if (SameOrder(c) || scene_name == "office_fixed_mesh") {
+  if (SameOrder(c)) {
+    // The same shots in the same order make the same decisions, whoever runs them and with
+    // whatever emitter copy (a lazy copy's children once made the element variant's links
+    // depend on which worker had run which transfer: 135,828-136,459 against 136,396).
+    EXPECT_EQ(elements, want_elements) << what << ": elements";
+    EXPECT_EQ(links, want_links) << what << ": links";
+    return;
+  }
+  if (scene_name == "office_fixed_mesh") {
     EXPECT_NEAR(elements, want_elements, 0.01 * want_elements) << what << ": elements";
-    if (SameOrder(c)) {
-      EXPECT_NEAR(links, want_links, 0.01 * want_links) << what << ": links";
-    }
     return;
   }
   const WorkRange& r = OrderSpread(scene_name);
@@ -303,6 +308,21 @@ void ExpectSameWork(const Case& c, const std::string& scene_name, const Outcome&
   EXPECT_LE(elements, r.max_elements + element_band * want_elements) << what << ": elements";
   EXPECT_GE(links, r.min_links - link_band * want_links) << what << ": links";
   EXPECT_LE(links, r.max_links + link_band * want_links) << what << ": links";
+}
+
+// A run in the sequential order gathers every link as the sequential solver does, each
+// receiver subtree by one worker: the same radiosity, to float rounding.
+void ExpectSameAnswer(const Outcome& got, const Outcome& ref, const std::string& scene_name) {
+  for (int ch = 0; ch < 3; ++ch) {
+    double brightest = 0;
+    for (const SurfaceResult& r : ref.surfaces) brightest = std::max(brightest, r.radiosity[ch]);
+    for (size_t i = 0; i < ref.surfaces.size(); ++i) {
+      const double want = ref.surfaces[i].radiosity[ch];
+      EXPECT_NEAR(got.surfaces[i].radiosity[ch], want, 1e-9 * want + 1e-15 * brightest)
+          << scene_name << " " << ref.surfaces[i].name << " channel " << ch
+          << ": not the sequential answer";
+    }
+  }
 }
 
 // Every cycle of threads x wall is in one bucket of the run's time account (within 2 %: the
@@ -349,10 +369,11 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
     EXPECT_GE(got.stats.solve.convergence, so.convergence) << scene_name;
     ASSERT_EQ(got.surfaces.size(), ref.surfaces.size());
     const int64_t shots = got.stats.solve.shooting_iterations;
-    ExpectSameWork(c, scene_name, got,
-                   SameOrder(c) && shots != ref.stats.solve.shooting_iterations
-                       ? ReferenceAtShots(scene_name, shots)
-                       : ref);
+    const Outcome& same_shots = SameOrder(c) && shots != ref.stats.solve.shooting_iterations
+                                    ? ReferenceAtShots(scene_name, shots)
+                                    : ref;
+    ExpectSameWork(c, scene_name, got, same_shots);
+    if (SameOrder(c)) ExpectSameAnswer(got, same_shots, scene_name);
     ExpectTimeAddsUp(got.stats, scene_name + " " + c.variant + "/" + c.scheduler);
     if (scene_name == "office") {
       ExpectOfficeAgrees(got, ref);
