@@ -18,11 +18,14 @@ using testing::Hrad;
 using testing::ReadJson;
 
 TEST(TaskBatches, SizedSoThatAVisitCostsAGrainOfItsWork) {
-  // A visit of 100 cycles, transfers of 10: 20 x 100 / 10 = 200 of them, within half a fair
-  // share of 1,000 queued on 2 workers (250).
-  EXPECT_EQ(TaskBatchSize(1000, 2, 100, 10), 200);
-  // Transfers of 7 cycles: ceil(2000 / 7) = 286, past the largest batch.
-  EXPECT_EQ(TaskBatchSize(100000, 2, 100, 7), kMaxTaskBatch);
+  // A visit of 100 cycles, transfers of 10, grain 20: 20 x 100 / 10 = 200 of them, within
+  // half a fair share of 1,000 queued on 2 workers (250).
+  EXPECT_EQ(TaskBatchSize(1000, 2, 100, 10, 20), 200);
+  // At the default grain (100) the fair share binds.
+  EXPECT_EQ(TaskBatchSize(1000, 2, 100, 10), 250);
+  // Transfers of 35 cycles: ceil(100 x 100 / 35) = 286, past the largest batch.
+  EXPECT_EQ(TaskBatchSize(100000, 2, 100, 35), kMaxTaskBatch);
+  EXPECT_EQ(TaskBatchSize(100000, 2, 100, 50), 200);
   // Half a fair share bounds it: 40 queued on 4 workers take 5 at most.
   EXPECT_EQ(TaskBatchSize(40, 4, 100, 10), 5);
   // Transfers far larger than a visit: one at a time, as the paper's task manager.
@@ -46,7 +49,7 @@ int64_t TaskManagerAcquisitions(const nlohmann::json& run) {
 // A furnished room's many small transfers (a few microseconds each) on two workers: with
 // batches the task manager is visited far less often than twice a transfer, and the run
 // does the same work as without (the shots and mesh within the concurrent runs' spread).
-// The batched run asks for a grain of 1000: at the default 20 the sizes follow measured
+// The batched run asks for a grain of 1000: at the default 100 the sizes follow measured
 // costs, and on a loaded machine (a test beside it) visits are cheap, uncontended, and one
 // or two transfers each are what the rule wants (1.1 M sections for 1.1 M transfers seen).
 TEST(TaskBatches, FewerVisitsForTheSameWork) {

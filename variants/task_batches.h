@@ -10,8 +10,12 @@
 namespace hrad {
 
 // A visit costs at most 1/grain of the work it takes; the default grain
-// (VariantOptions::task_batch_grain, `--batch-grain`).
-inline constexpr double kTaskBatchGrain = 20;
+// (VariantOptions::task_batch_grain, `--batch-grain`). The measured cost of a visit is its
+// own cycles in the task manager; what it costs the transfers around it (the lock's and the
+// queue's lines moving between the cores) is not in it. At 20, the furnished floor's
+// scheduling was still 6 % of threads x wall; at 100, 3.3 %, and the run 4.5 % faster (README,
+// "Task batches").
+inline constexpr double kTaskBatchGrain = 100;
 // The largest batch.
 inline constexpr int kMaxTaskBatch = 256;
 
