@@ -49,7 +49,7 @@ struct SolveArgs {
   std::string variant = "sequential";
   VariantOptions variant_options;
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized", pin = "none";
-  std::string scheduler = "paper", batches = "on";
+  std::string scheduler = "paper", batches = "on", visibility_draws = "frozen";
   std::string json_out, ply_out, png_out, trace_out;
   double trace_max_mib = 0;  // 0: a quarter of the machine's memory
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
@@ -148,6 +148,9 @@ int RunSolve(SolveArgs a) {
   a.variant_options.lazy_copy = ParseOnOff("--lazy-copy", a.lazy_copy);
   a.variant_options.lures = ParseOnOff("--lures", a.lures);
   a.variant_options.task_batches = ParseOnOff("--batches", a.batches);
+  if (a.visibility_draws != "frozen" && a.visibility_draws != "fresh")
+    throw UsageError("--visibility-draws must be frozen or fresh, got '" + a.visibility_draws + "'");
+  a.options.fresh_visibility = a.visibility_draws == "fresh";
   if (!ParseArena(a.arena, &a.variant_options.arena))
     throw UsageError("--arena must be thread, global, system, mimalloc or jemalloc, got '" +
                      a.arena + "'");
@@ -381,6 +384,12 @@ int RunScenes() {
                         "Take a link onto an already subdivided receiver to its children when it "
                         "would misplace more than this share of what it carries (0: off; 0.03 "
                         "keeps a furnace's leaves within 1 % at order 2; README, accuracy)")
+      ->capture_default_str();
+  cmd_solve->add_option("--visibility-draws", solve.visibility_draws,
+                        "A link's jittered visibility rays: frozen (the same at every shot of "
+                        "an emitter; a fixed mesh is then order-independent) or fresh (drawn "
+                        "again at each shot, so few-ray errors average out; README, energy "
+                        "balance)")
       ->capture_default_str();
   cmd_solve->add_flag("--force-effects", solve.options.force_all_effects,
                       "Simulate every effect even where it cannot change the answer");

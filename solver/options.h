@@ -33,6 +33,14 @@ struct SolveOptions {
   // measure how much the answer depends on the order alone. Read by sequential shooting
   // (RunShooting) only; the parallel variants schedule their own (the CLI rejects both).
   int64_t order_seed = 0;
+  // The jittered rays a link's visibility is estimated with (quick links' clear share, partial
+  // links' dense rays). false ("frozen"): hashed from the pair's place, the same at every
+  // shot of the emitter, so a fixed mesh is one discrete system whatever the shooting order
+  // (what the variants' agreement checks rely on), but a link's few-ray error repeats at
+  // every shot. true ("fresh"): drawn again at each of the emitter's shots (its shot count
+  // in the hash), so those errors average over the shots; the answer then depends on the
+  // order through the rays too. README, "Exact answers, hard cases, energy balance".
+  bool fresh_visibility = false;
   int64_t max_elements = 50'000'000;  // refinement stops here (reported), memory guard
   int64_t max_shots = 10'000'000;     // shooting iterations guard (reported if hit)
 

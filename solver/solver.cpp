@@ -88,6 +88,7 @@ Solver::Solver(Scene scene, const SolveOptions& options)
   pending_.assign(static_cast<size_t>(n) * kChannels * kMaxBasis, 0.0f);
   has_pending_.assign(n, 0);
   absorbed_.assign(n, Rgb{0, 0, 0});
+  shots_ = std::make_unique<std::atomic<uint32_t>[]>(n);
   for (int i = 0; i < n; ++i) roots_[i] = NewRoot(layout(i), *allocator_);
   element_count_ = n;
 }
@@ -121,6 +122,7 @@ void Solver::Initialize(TransferContext& ctx) {
         for (int c = 0; c < kChildren; ++c) stack.push_back(l.Child(e, c));
     }
     absorbed_[i] = {0, 0, 0};
+    shots_[i].store(0, std::memory_order_relaxed);  // ClearUnshot above counted one
   }
   if (!effects_.direct_light) return;
   for (const PointLight& light : scene_.point_lights) {
@@ -287,6 +289,7 @@ void Solver::FlushAll() const {
 }
 
 void Solver::ClearUnshot(int patch, Element* root) const {
+  shots_[patch].fetch_add(1, std::memory_order_relaxed);
   const ElementLayout& l = layout(patch);
   std::vector<Element*> stack = {root};
   while (!stack.empty()) {

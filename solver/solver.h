@@ -153,8 +153,12 @@ class Solver {
   // before results read its leaves).
   void Flush(int patch, Element* root) const;
   void FlushAll() const;
-  // Zeroes the unshot radiosity of a whole hierarchy (after the emitter has shot).
+  // Zeroes the unshot radiosity of a whole hierarchy (after the emitter has shot), and
+  // counts the shot (shots()).
   void ClearUnshot(int patch, Element* root) const;
+  // How many times the patch has shot since Initialize: fresh visibility draws
+  // (SolveOptions::fresh_visibility) hash it with the pair.
+  uint32_t shots(int patch) const { return shots_[patch].load(std::memory_order_relaxed); }
   // Unshot power of a hierarchy, mean over channels (W), from its root.
   double UnshotPower(int patch, const Element* root) const;
   Rgb UnshotPowerRgb(int patch, const Element* root) const;
@@ -194,6 +198,7 @@ class Solver {
   mutable std::vector<float> pending_;  // per patch: radiosity the subtree still lacks
   mutable std::vector<uint8_t> has_pending_;
   std::vector<Rgb> absorbed_;
+  mutable std::unique_ptr<std::atomic<uint32_t>[]> shots_;  // per patch, see shots()
   std::vector<Vec3> centre_;  // bounding sphere of each patch
   std::vector<double> radius_;
   double max_reflectance_ = 0;

@@ -195,6 +195,11 @@ class TransferKernel {
   // The kernel-weighted clear share of `rays` (at most 16) jittered segments between the two
   // elements; `salt` makes independent sets.
   double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt) const;
+  // What the jittered estimates' hashes take of the emitter's shot: 0 for frozen draws, its
+  // shot count for fresh ones (SolveOptions::fresh_visibility).
+  uint64_t ShotDraw(int emitter) const {
+    return s_.options_.fresh_visibility ? SplitMix64(uint64_t{s_.shots(emitter)} + 1) : 0;
+  }
 
   const Solver& s_;
   TransferContext& ctx_;

@@ -225,7 +225,8 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
                                   uint64_t salt) const {
   HRAD_CHECK_LE(kRays, 16);
   const PatchGeometry& ge = *ps.ge;
-  uint64_t h = HashElement(HashElement(receiver_ * salt + emitter, *ps.e), *ps.r);
+  uint64_t h =
+      HashElement(HashElement((receiver_ * salt + emitter) ^ ShotDraw(emitter), *ps.e), *ps.r);
   Segment segs[16];
   double w[16], gk[16];
   int m = 0;
@@ -292,8 +293,9 @@ void TransferKernel::DenseVisibility(int emitter, const PairSamples& ps, int sid
   const ElementFrame& fh = side == 0 ? ps.fr : ps.fe;
   const ElementFrame& ft = side == 0 ? ps.fe : ps.fr;
   const NodeCells& cells = CellsOf(here.shape, s_.options_.order);
-  const uint64_t pair_seed =
-      HashElement(HashElement(receiver_ * (side == 0 ? 0x51ull : 0x77ull) + emitter, *ps.r), *ps.e);
+  const uint64_t pair_seed = HashElement(
+      HashElement((receiver_ * (side == 0 ? 0x51ull : 0x77ull) + emitter) ^ ShotDraw(emitter), *ps.r),
+      *ps.e);
   const int n = side == 0 ? ps.P : ps.Q;
   for (int p = 0; p < n; ++p) {
     Segment segs[kGrid * kGrid];

@@ -103,6 +103,35 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
   }
 }
 
+// The furnished box (rho 0.9) with visibility drawn afresh at every shot of an emitter
+// (SolveOptions::fresh_visibility). Frozen draws, the default, repeat each link's few-ray
+// error at every shot: at epsilon 1 (every link quick, 8 rays) the box loses 14-22 % by
+// channel at orders 1-3 and its balance swings with the hash's seed (-19.5 % to +3.4 % over
+// twelve at order 1); at the default epsilon it gains +0.33 / +0.38 / +0.64 %. Fresh, measured
+// 2026-12-24: epsilon 1 -4.4 to -6.5 % (order 1), -1.9 to -3.5 % (2), -2.6 to -4.1 % (3): what
+// is left is the ratio estimator's bias, a loss; the default epsilon at order 1 -0.30 % (order
+// 2 -0.41 %, order 3 -0.05 %, not run here: 10-14 s each).
+TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
+  for (int order = 1; order <= 3; ++order) {
+    SolveOptions o;
+    o.order = order;
+    o.epsilon = 1;
+    o.convergence = 0.99;
+    o.fresh_visibility = true;
+    const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
+    for (int c = 0; c < 3; ++c) {
+      const double balance = (r.energy.absorbed[c] + r.energy.unshot[c]) / r.energy.emitted[c] - 1;
+      EXPECT_LE(std::fabs(balance), 0.1) << "epsilon 1, order " << order << ", channel " << c;
+    }
+  }
+  SolveOptions o;
+  o.order = 1;
+  o.fresh_visibility = true;
+  const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
+  EXPECT_LE(Gain(r.energy), 1e-4) << "default epsilon, order 1";
+  EXPECT_GE(Gain(r.energy), -0.01) << "default epsilon, order 1";
+}
+
 // A rug modelled in the floor's very plane: neither hides the other, so before the repair the
 // light reaching the rug was counted on the floor beneath it too (+9.3 % of the emitted power here, at every order; the
 // SPLASH-2 room's rug gained +0.8 %). SceneBuilder now lifts the smaller surface off the

@@ -483,6 +483,29 @@ TEST(Schedulers, ReportLocksTasksAndIdleTime) {
   }
 }
 
+// Fresh visibility draws hash each link's rays with its emitter's shot count: the element
+// variant, which shoots in the sequential order, draws the same rays and makes the same
+// answer as the sequential solver, at any thread count.
+TEST(FreshVisibility, TheElementVariantDrawsAsTheSequentialSolver) {
+  SolveOptions so = OptionsFor("cornell");
+  so.fresh_visibility = true;
+  const Scene scene = SceneNamed("cornell");
+  const Outcome ref = RunWithWatchdog(scene, so, "sequential", VariantOptions{}, "fresh reference");
+  VariantOptions vo;
+  vo.threads = 4;
+  const Outcome got = RunWithWatchdog(scene, so, "element", vo, "element, fresh draws");
+  ASSERT_EQ(got.stats.solve.shooting_iterations, ref.stats.solve.shooting_iterations);
+  EXPECT_EQ(got.stats.solve.elements, ref.stats.solve.elements);
+  EXPECT_EQ(got.stats.solve.counters.links, ref.stats.solve.counters.links);
+  ExpectSameAnswer(got, ref, "cornell, fresh draws");
+  // And the draws are not the frozen ones: the answer moves.
+  const Outcome& frozen = Reference("cornell");
+  double moved = 0;
+  for (size_t i = 0; i < ref.surfaces.size(); ++i)
+    moved = std::max(moved, std::fabs(ref.surfaces[i].radiosity[0] - frozen.surfaces[i].radiosity[0]));
+  EXPECT_GT(moved, 0);
+}
+
 TEST(TimeAccount, SplitsThreadsTimesWallIntoItsBuckets) {
   // Two workers over a 1000-cycle run at 1000 cycles per second: set-up until the first
   // start (100), worker 1 starts 50 later, worker 0 stops last (900), then wrap-up.
