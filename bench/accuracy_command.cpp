@@ -50,6 +50,10 @@ SolveOptions Options(const AccuracyArgs& a, int order, double epsilon, bool meas
   o.convergence = a.convergence;
   o.min_area = a.min_area;
   if (measured) o.receiver_detail = a.receiver_detail;
+  if (a.visibility_draws != "frozen" && a.visibility_draws != "fresh")
+    throw std::invalid_argument("--visibility-draws must be frozen or fresh, got '" +
+                                a.visibility_draws + "'");
+  o.fresh_visibility = a.visibility_draws == "fresh";
   if (const std::string why = o.Validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }
@@ -109,7 +113,7 @@ Reference SolvedReference(const AccuracyArgs& a, const Scene& scene, double epsi
   const json key = {{"scene", a.scene},           {"order", a.reference_order},
                     {"epsilon", epsilon},         {"convergence", a.convergence},
                     {"min_area", a.min_area},     {"samples_per_side", a.samples_per_side},
-                    {"hrad_version", HRAD_VERSION}};
+                    {"visibility_draws", a.visibility_draws}, {"hrad_version", HRAD_VERSION}};
   const std::string path = a.out + "/reference.json";
   Reference r;
   if (std::ifstream in(path); in) {
@@ -141,7 +145,7 @@ Reference SolvedReference(const AccuracyArgs& a, const Scene& scene, double epsi
   r.description = {{"kind", "solution"},
                    {"settings",
                     {{"order", a.reference_order}, {"epsilon", epsilon},
-                     {"convergence", a.convergence}}},
+                     {"convergence", a.convergence}, {"visibility_draws", a.visibility_draws}}},
                    {"wall_seconds", ref.wall_seconds},
                    {"stats", ref.stats},
                    {"check", {{"epsilon", 4 * epsilon}, {"error", ToJson(ce)}}},
@@ -252,6 +256,7 @@ int RunAccuracy(const AccuracyArgs& a) {
   j["machine"] = {{"name", MachineName()}, {"topology", TopologyJson()}};
   j["settings"] = {{"convergence", a.convergence}, {"min_area", a.min_area},
                    {"receiver_detail", a.receiver_detail},
+                   {"visibility_draws", a.visibility_draws},
                    {"repetitions", a.repetitions}, {"samples_per_side", k}};
   j["reference"] = ref.description;
   j["points"] = json::array();

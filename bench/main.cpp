@@ -461,6 +461,10 @@ int RunScenes() {
   cmd_accuracy->add_option("--receiver-detail", accuracy.receiver_detail,
                            "The measured solves' --receiver-detail (not the reference's)")
       ->capture_default_str();
+  cmd_accuracy->add_option("--visibility-draws", accuracy.visibility_draws,
+                           "Every solve's visibility draws, the reference's too: frozen or fresh "
+                           "(as hrad solve's)")
+      ->capture_default_str();
   cmd_accuracy->add_option("--repetitions", accuracy.repetitions,
                            "Timed solves per point (interleaved; the median is reported)")
       ->capture_default_str();

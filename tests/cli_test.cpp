@@ -105,6 +105,23 @@ TEST(Cli, OrderSeedIsRecorded) {
   EXPECT_EQ(nlohmann::json::parse(Read(json))["config"]["order_seed"], 5);
 }
 
+TEST(Cli, VisibilityDrawsAreRecordedAndChecked) {
+  const fs::path json = Dir() / "fresh.json";
+  const CommandRun r =
+      Hrad("solve cornell -q --epsilon 1e-2 --visibility-draws fresh --json " + json.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(Read(json))["config"]["visibility_draws"], "fresh");
+  const fs::path bad = Dir() / "warm.json";
+  const CommandRun w = Hrad("solve cornell --visibility-draws warm --json " + bad.string());
+  EXPECT_EQ(w.status, 2);
+  EXPECT_NE(w.output.find("--visibility-draws must be frozen or fresh"), std::string::npos)
+      << w.output;
+  EXPECT_FALSE(fs::exists(bad));
+  const fs::path acc = Dir() / "accuracy-warm";
+  EXPECT_EQ(Hrad("accuracy cornell --visibility-draws warm --out " + acc.string()).status, 2);
+  EXPECT_FALSE(fs::exists(acc));
+}
+
 TEST(Cli, SameInputGivesByteIdenticalSurfaces) {
   const fs::path a = Dir() / "a.json", b = Dir() / "b.json";
   ASSERT_EQ(Hrad("solve cornell -q --json " + a.string()).status, 0);
