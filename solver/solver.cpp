@@ -88,7 +88,10 @@ Solver::Solver(Scene scene, const SolveOptions& options)
   pending_.assign(static_cast<size_t>(n) * kChannels * kMaxBasis, 0.0f);
   has_pending_.assign(n, 0);
   absorbed_.assign(n, Rgb{0, 0, 0});
-  shots_ = std::make_unique<std::atomic<uint32_t>[]>(n);
+  // Only fresh draws read the shot counts: frozen runs allocate and count nothing more (an
+  // extra array moved the heap's layout, and cachegrind's simulated D1 misses with it, by
+  // 13.5 % on one regression case).
+  if (options_.fresh_visibility) shots_ = std::make_unique<std::atomic<uint32_t>[]>(n);
   for (int i = 0; i < n; ++i) roots_[i] = NewRoot(layout(i), *allocator_);
   element_count_ = n;
 }
@@ -122,7 +125,7 @@ void Solver::Initialize(TransferContext& ctx) {
         for (int c = 0; c < kChildren; ++c) stack.push_back(l.Child(e, c));
     }
     absorbed_[i] = {0, 0, 0};
-    shots_[i].store(0, std::memory_order_relaxed);  // ClearUnshot above counted one
+    if (shots_) shots_[i].store(0, std::memory_order_relaxed);  // ClearUnshot counted one
   }
   if (!effects_.direct_light) return;
   for (const PointLight& light : scene_.point_lights) {
@@ -289,7 +292,7 @@ void Solver::FlushAll() const {
 }
 
 void Solver::ClearUnshot(int patch, Element* root) const {
-  shots_[patch].fetch_add(1, std::memory_order_relaxed);
+  if (shots_) shots_[patch].fetch_add(1, std::memory_order_relaxed);
   const ElementLayout& l = layout(patch);
   std::vector<Element*> stack = {root};
   while (!stack.empty()) {

@@ -158,7 +158,10 @@ class Solver {
   void ClearUnshot(int patch, Element* root) const;
   // How many times the patch has shot since Initialize: fresh visibility draws
   // (SolveOptions::fresh_visibility) hash it with the pair.
-  uint32_t shots(int patch) const { return shots_[patch].load(std::memory_order_relaxed); }
+  // Counted only with fresh draws (0 otherwise).
+  uint32_t shots(int patch) const {
+    return shots_ ? shots_[patch].load(std::memory_order_relaxed) : 0;
+  }
   // Unshot power of a hierarchy, mean over channels (W), from its root.
   double UnshotPower(int patch, const Element* root) const;
   Rgb UnshotPowerRgb(int patch, const Element* root) const;
