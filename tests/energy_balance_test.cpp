@@ -23,6 +23,14 @@ double Gain(const EnergyAccount& e) {
   return worst;
 }
 
+// The same, the worst channel the other way (most negative).
+double Loss(const EnergyAccount& e) {
+  double worst = INFINITY;
+  for (int c = 0; c < 3; ++c)
+    if (e.emitted[c] > 0) worst = std::min(worst, (e.absorbed[c] + e.unshot[c]) / e.emitted[c] - 1);
+  return worst;
+}
+
 class ClosedFurnace : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
 
 // Before: the unit cube at rho 0.9 came out +15 % at order 1 and gained 17 % energy (an
@@ -119,17 +127,15 @@ TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
     o.convergence = 0.99;
     o.fresh_visibility = true;
     const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
-    for (int c = 0; c < 3; ++c) {
-      const double balance = (r.energy.absorbed[c] + r.energy.unshot[c]) / r.energy.emitted[c] - 1;
-      EXPECT_LE(std::fabs(balance), 0.1) << "epsilon 1, order " << order << ", channel " << c;
-    }
+    EXPECT_LE(Gain(r.energy), 0.1) << "epsilon 1, order " << order;
+    EXPECT_GE(Loss(r.energy), -0.1) << "epsilon 1, order " << order;
   }
   SolveOptions o;
   o.order = 1;
   o.fresh_visibility = true;
   const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
   EXPECT_LE(Gain(r.energy), 1e-4) << "default epsilon, order 1";
-  EXPECT_GE(Gain(r.energy), -0.01) << "default epsilon, order 1";
+  EXPECT_GE(Loss(r.energy), -0.01) << "default epsilon, order 1";
 }
 
 // A rug modelled in the floor's very plane: neither hides the other, so before the repair the
