@@ -50,10 +50,9 @@ SolveOptions Options(const AccuracyArgs& a, int order, double epsilon, bool meas
   o.convergence = a.convergence;
   o.min_area = a.min_area;
   if (measured) o.receiver_detail = a.receiver_detail;
-  if (a.visibility_draws != "frozen" && a.visibility_draws != "fresh")
+  if (!ParseVisibilityDraws(a.visibility_draws, &o.fresh_visibility))
     throw std::invalid_argument("--visibility-draws must be frozen or fresh, got '" +
                                 a.visibility_draws + "'");
-  o.fresh_visibility = a.visibility_draws == "fresh";
   if (const std::string why = o.Validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }

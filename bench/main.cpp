@@ -148,9 +148,8 @@ int RunSolve(SolveArgs a) {
   a.variant_options.lazy_copy = ParseOnOff("--lazy-copy", a.lazy_copy);
   a.variant_options.lures = ParseOnOff("--lures", a.lures);
   a.variant_options.task_batches = ParseOnOff("--batches", a.batches);
-  if (a.visibility_draws != "frozen" && a.visibility_draws != "fresh")
+  if (!ParseVisibilityDraws(a.visibility_draws, &a.options.fresh_visibility))
     throw UsageError("--visibility-draws must be frozen or fresh, got '" + a.visibility_draws + "'");
-  a.options.fresh_visibility = a.visibility_draws == "fresh";
   if (!ParseArena(a.arena, &a.variant_options.arena))
     throw UsageError("--arena must be thread, global, system, mimalloc or jemalloc, got '" +
                      a.arena + "'");

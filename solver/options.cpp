@@ -16,6 +16,15 @@ bool ParseOracle(const std::string& name, OracleKind* kind) {
   return true;
 }
 
+const char* VisibilityDrawsName(bool fresh) { return fresh ? "fresh" : "frozen"; }
+
+bool ParseVisibilityDraws(const std::string& name, bool* fresh) {
+  if (name == "frozen") *fresh = false;
+  else if (name == "fresh") *fresh = true;
+  else return false;
+  return true;
+}
+
 std::string SolveOptions::Validate() const {
   if (order < 1 || order > 3) return "order must be 1, 2 or 3, got " + std::to_string(order);
   if (!(std::isfinite(epsilon) && epsilon > 0))

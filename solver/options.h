@@ -14,6 +14,10 @@ enum class OracleKind {
 const char* OracleName(OracleKind kind);
 bool ParseOracle(const std::string& name, OracleKind* kind);
 
+// SolveOptions::fresh_visibility by name: "frozen" (false) or "fresh" (true).
+const char* VisibilityDrawsName(bool fresh);
+bool ParseVisibilityDraws(const std::string& name, bool* fresh);
+
 struct SolveOptions {
   int order = 2;              // basis order k: 1 constant, 2 linear, 3 quadratic
   double epsilon = 1e-3;      // refinement tolerance, relative to the scene's emitted power

@@ -153,8 +153,8 @@ class Solver {
   // before results read its leaves).
   void Flush(int patch, Element* root) const;
   void FlushAll() const;
-  // Zeroes the unshot radiosity of a whole hierarchy (after the emitter has shot), and
-  // counts the shot (shots()).
+  // Zeroes the unshot radiosity of a whole hierarchy (after the emitter has shot), and with
+  // fresh visibility draws counts the shot (shots()).
   void ClearUnshot(int patch, Element* root) const;
   // How many times the patch has shot since Initialize: fresh visibility draws
   // (SolveOptions::fresh_visibility) hash it with the pair.
