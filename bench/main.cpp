@@ -49,7 +49,7 @@ struct SolveArgs {
   std::string variant = "sequential";
   VariantOptions variant_options;
   std::string lazy_copy = "on", lures = "on", arena = "thread", queue = "optimized", pin = "none";
-  std::string scheduler = "paper", batches = "on", visibility_draws = "frozen";
+  std::string scheduler = "paper", batches = "on", visibility_draws = "fresh";
   std::string json_out, ply_out, png_out, trace_out;
   double trace_max_mib = 0;  // 0: a quarter of the machine's memory
   std::string camera;  // "px,py,pz,lx,ly,lz[,fov]"
@@ -385,10 +385,10 @@ int RunScenes() {
                         "keeps a furnace's leaves within 1 % at order 2; README, accuracy)")
       ->capture_default_str();
   cmd_solve->add_option("--visibility-draws", solve.visibility_draws,
-                        "A link's jittered visibility rays: frozen (the same at every shot of "
-                        "an emitter; a fixed mesh is then order-independent) or fresh (drawn "
-                        "again at each shot, so few-ray errors average out; README, energy "
-                        "balance)")
+                        "A link's jittered visibility rays: fresh (drawn again at each shot of "
+                        "an emitter, so few-ray errors average out; README, energy balance) or "
+                        "frozen (the same at every shot; a fixed mesh is then one discrete "
+                        "system in any shooting order)")
       ->capture_default_str();
   cmd_solve->add_flag("--force-effects", solve.options.force_all_effects,
                       "Simulate every effect even where it cannot change the answer");

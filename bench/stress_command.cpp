@@ -130,6 +130,10 @@ std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool 
     }
     if (!d.batches) argv.insert(argv.end(), {"--batches", "off"});
   }
+  // On the fixed mesh the run is held to the sequential discrete system, which frozen draws
+  // keep one in every shooting order; fresh ones (the default) would add the rays' noise
+  // between orders (README, "Exact answers, hard cases, energy balance").
+  if (d.fixed_mesh) argv.insert(argv.end(), {"--visibility-draws", "frozen"});
   if (sequential && order_seed != 0) {
     argv.insert(argv.end(), {"--order-seed", std::to_string(order_seed)});
   }

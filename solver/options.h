@@ -38,13 +38,15 @@ struct SolveOptions {
   // (RunShooting) only; the parallel variants schedule their own (the CLI rejects both).
   int64_t order_seed = 0;
   // The jittered rays a link's visibility is estimated with (quick links' clear share, partial
-  // links' dense rays). false ("frozen"): hashed from the pair's place, the same at every
-  // shot of the emitter, so a fixed mesh is one discrete system whatever the shooting order
-  // (what the variants' agreement checks rely on), but a link's few-ray error repeats at
-  // every shot. true ("fresh"): drawn again at each of the emitter's shots (its shot count
-  // in the hash), so those errors average over the shots; the answer then depends on the
-  // order through the rays too. README, "Exact answers, hard cases, energy balance".
-  bool fresh_visibility = false;
+  // links' dense rays). true ("fresh", the default): drawn again at each of the emitter's
+  // shots (its shot count in the hash), so a link's few-ray error averages over the shots
+  // instead of repeating at every bounce (in a closed bright box frozen draws gained 0.3-0.6 %
+  // of the emitted energy at the default epsilon and lost up to 22 % at epsilon 1). The
+  // answer then depends on the shooting order through the rays too. false ("frozen"):
+  // hashed from the pair's place alone, the same at every shot, so a fixed mesh is one
+  // discrete system whatever the shooting order: what the variants' agreement checks hold a
+  // parallel run to. README, "Exact answers, hard cases, energy balance".
+  bool fresh_visibility = true;
   int64_t max_elements = 50'000'000;  // refinement stops here (reported), memory guard
   int64_t max_shots = 10'000'000;     // shooting iterations guard (reported if hit)
 

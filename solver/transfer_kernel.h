@@ -195,10 +195,13 @@ class TransferKernel {
   // The kernel-weighted clear share of `rays` (at most 16) jittered segments between the two
   // elements; `salt` makes independent sets.
   double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt) const;
-  // What the jittered estimates' hashes take of the emitter's shot: 0 for frozen draws, its
-  // shot count for fresh ones (SolveOptions::fresh_visibility).
+  // What the jittered estimates' hashes take of the emitter's shot: draw k at the emitter's
+  // k-th shot (k from 0) with fresh draws (SolveOptions::fresh_visibility), draw 0 at every
+  // shot with frozen ones. Draw 0 adds nothing to the hash, so an emitter's first shot casts
+  // the same rays either way, and a scene whose emitters shoot once gets the same answer.
   uint64_t ShotDraw(int emitter) const {
-    return s_.options_.fresh_visibility ? SplitMix64(uint64_t{s_.shots(emitter)} + 1) : 0;
+    const uint64_t k = s_.options_.fresh_visibility ? s_.shots(emitter) : 0;
+    return k == 0 ? 0 : SplitMix64(k);
   }
 
   const Solver& s_;

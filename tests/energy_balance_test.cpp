@@ -111,31 +111,34 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
   }
 }
 
-// The furnished box (rho 0.9) with visibility drawn afresh at every shot of an emitter
-// (SolveOptions::fresh_visibility). Frozen draws, the default, repeat each link's few-ray
-// error at every shot: at epsilon 1 (every link quick, 8 rays) the box loses 14-22 % by
-// channel at orders 1-3 and its balance swings with the hash's seed (-19.5 % to +3.4 % over
-// twelve at order 1); at the default epsilon it gains +0.33 / +0.38 / +0.64 %. Fresh, measured
-// 2026-12-24: epsilon 1 -4.4 to -6.5 % (order 1), -1.9 to -3.5 % (2), -2.6 to -4.1 % (3): what
-// is left is the ratio estimator's bias, a loss; the default epsilon at order 1 -0.30 % (order
-// 2 -0.41 %, order 3 -0.05 %, not run here: 10-14 s each).
+// The furnished box (rho 0.9): visibility drawn afresh at every shot of an emitter (the
+// default, SolveOptions::fresh_visibility) against frozen draws, which repeat each link's
+// few-ray error at every bounce. At epsilon 1 (every link quick, 8 rays), measured
+// 2026-12-24, the worst channel: frozen -21.5 / -19.8 / -17.9 % at orders 1-3 (over twelve
+// seeds of the hash, order 1 ranged -19.5 to +3.4 %), fresh -9.8 / -8.4 / -6.2 %; the lamp's
+// first shot, which carries most of the light, casts draw 0 either way, so its noise stays.
+// At the default epsilon (convergence 0.999) the balance, worst channel: frozen +0.33 /
+// +0.38 / +0.64 % gained, fresh -0.05 / -0.01 / +0.13 % (order 3, 10 s, not run here).
 TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
   for (int order = 1; order <= 3; ++order) {
     SolveOptions o;
     o.order = order;
     o.epsilon = 1;
     o.convergence = 0.99;
+    o.fresh_visibility = false;
+    const auto frozen = testing::Solve(MakeBuiltinScene("furnished-box"), o);
     o.fresh_visibility = true;
-    const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
-    EXPECT_LE(Gain(r.energy), 0.1) << "epsilon 1, order " << order;
-    EXPECT_GE(Loss(r.energy), -0.1) << "epsilon 1, order " << order;
+    const auto fresh = testing::Solve(MakeBuiltinScene("furnished-box"), o);
+    EXPECT_GT(Loss(fresh.energy), Loss(frozen.energy) + 0.02) << "epsilon 1, order " << order;
+    EXPECT_LE(Gain(fresh.energy), 0) << "epsilon 1, order " << order;
   }
-  SolveOptions o;
-  o.order = 1;
-  o.fresh_visibility = true;
-  const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
-  EXPECT_LE(Gain(r.energy), 1e-4) << "default epsilon, order 1";
-  EXPECT_GE(Loss(r.energy), -0.01) << "default epsilon, order 1";
+  for (int order = 1; order <= 2; ++order) {
+    SolveOptions o;
+    o.order = order;
+    const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
+    EXPECT_LE(Gain(r.energy), 1e-4) << "default epsilon, order " << order;
+    EXPECT_GE(Loss(r.energy), -0.01) << "default epsilon, order " << order;
+  }
 }
 
 // A rug modelled in the floor's very plane: neither hides the other, so before the repair the

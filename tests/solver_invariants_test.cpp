@@ -271,6 +271,7 @@ TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
 // fixed-mesh office.
 TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   SolveOptions o;
+  o.fresh_visibility = false;  // one discrete system in every order (fresh: 1-8 % apart)
   o.epsilon = 1;
   o.convergence = 0.99999;
   const auto paper = testing::Solve(MakeBuiltinScene("office-room"), o);
@@ -291,6 +292,7 @@ TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
 // clear. Now the kernel alone weighs such rays.
 TEST(ShootingOrder, CornellOrder3FixedMeshAgreesAcrossOrders) {
   SolveOptions o;
+  o.fresh_visibility = false;  // the same rays in every order, as before the fix
   o.order = 3;
   o.epsilon = 1;
   o.convergence = 0.99999;

@@ -173,6 +173,12 @@ Scene SceneNamed(const std::string& name) {
 SolveOptions OptionsFor(const std::string& name) {
   SolveOptions so;
   so.epsilon = Epsilon();
+  // Frozen visibility draws: a link casts the same rays at every shot, so the parallel run
+  // and the sequential solve it is held to solve one discrete system in any shooting order.
+  // Fresh draws (the default) add the rays' noise between orders: the fixed-mesh office then
+  // moves 1-3 % per surface between the emitter variant and the sequential solver. The
+  // variants with fresh draws: FreshVisibility below.
+  so.fresh_visibility = false;
   if (name == "office") {
     so.epsilon = kThreadSanitizer ? 3e-3 : 1e-3;
     so.convergence = 0.99;
@@ -504,6 +510,26 @@ TEST(FreshVisibility, TheElementVariantDrawsAsTheSequentialSolver) {
   for (size_t i = 0; i < ref.surfaces.size(); ++i)
     moved = std::max(moved, std::fabs(ref.surfaces[i].radiosity[0] - frozen.surfaces[i].radiosity[0]));
   EXPECT_GT(moved, 0);
+}
+
+// With fresh draws (the default) the reordering variants agree with the sequential solve of
+// the same draws as a reordered run does with frozen ones: the refined furnished office's
+// bright surfaces within 2 %, power-weighted within 0.5 %, the mesh within 2 % (a
+// subdivision is 0.5 % of it), and no energy gained.
+TEST(FreshVisibility, ReorderingVariantsAgreeWithTheSequentialSolve) {
+  SolveOptions so = OptionsFor("office");
+  so.fresh_visibility = true;
+  const Scene scene = SceneNamed("office");
+  const Outcome ref = RunWithWatchdog(scene, so, "sequential", VariantOptions{}, "fresh reference");
+  for (const char* variant : {"emitter", "transfer"}) {
+    VariantOptions vo;
+    vo.threads = 4;
+    const Outcome got = RunWithWatchdog(scene, so, variant, vo, std::string(variant) + ", fresh draws");
+    SCOPED_TRACE(variant);
+    EXPECT_GE(got.stats.solve.convergence, so.convergence);
+    EXPECT_NEAR(got.stats.solve.elements, ref.stats.solve.elements, 0.02 * ref.stats.solve.elements);
+    ExpectOfficeAgrees(got, ref);
+  }
 }
 
 TEST(TimeAccount, SplitsThreadsTimesWallIntoItsBuckets) {
