@@ -46,14 +46,11 @@ TEST_P(HardCase, StaysFiniteBoundedAndBalanced) {
   for (int c = 0; c < 3; ++c) {
     const double balance = (r.energy.absorbed[c] + r.energy.unshot[c]) / r.energy.emitted[c] - 1;
     // Within half a per cent both ways; an open scene can only lose. Not to 1e-4: with
-    // occluders every partly blocked link carries its visibility estimate's noise. Two
-    // measured exceptions, open problems: the bright furnished box gains 0.41-0.65 % (rho 0.9
-    // amplifies a bias of about 0.05 % a bounce: one wall's shot past the furniture sends the
-    // opposite wall 4.5 % too much through partly blocked far links, which shooting from the
-    // emitter's leaves removes, not yet traced further), and the tiny emitters gain 0.53 % at
-    // order 1.
-    const bool open_problem = spec.rfind("furnished-box", 0) == 0 ||
-                              (spec.rfind("tiny-emitters", 0) == 0 && order == 1);
+    // occluders every partly blocked link carries its visibility estimate's noise. One
+    // measured exception, an open problem: the tiny emitters gain 0.53 % at order 1. (The
+    // bright furnished box gained 0.41-0.65 % while visibility draws were frozen, each link's
+    // few-ray error repeated at every bounce; with fresh draws, the default, it is within.)
+    const bool open_problem = spec.rfind("tiny-emitters", 0) == 0 && order == 1;
     const double limit = open_problem ? 0.0075 : 0.005;
     EXPECT_LE(balance, limit) << spec << " order " << order << " channel " << c;
     if (GetParam().closed) {
