@@ -169,6 +169,13 @@ int RunSolve(SolveArgs a) {
   if (a.variant != "sequential" && a.options.order_seed != 0)
     throw UsageError("--order-seed reorders sequential shooting; variant '" + a.variant +
                      "' schedules its own");
+  if (a.options.order_batch < 1)
+    throw UsageError("--order-batch must be at least 1, got " + std::to_string(a.options.order_batch));
+  if (a.variant != "sequential" && a.options.order_batch != 1)
+    throw UsageError("--order-batch batches sequential shots; variant '" + a.variant +
+                     "' schedules its own");
+  if (a.options.order_batch != 1 && a.options.order_seed != 0)
+    throw UsageError("--order-batch and --order-seed are two orders: give one");
   std::optional<Camera> camera_override;
   if (!a.camera.empty()) camera_override = ParseCamera(a.camera);
   Scene scene = LoadScene(a.scene);
@@ -398,6 +405,11 @@ int RunScenes() {
                         "Sequential only: 0 shoots the largest unshot power first (the paper); "
                         "N draws each shot, from seed N, among the surfaces with at least half "
                         "the largest unshot power")
+      ->capture_default_str();
+  cmd_solve->add_option("--order-batch", solve.options.order_batch,
+                        "Sequential only: shoot up to N surfaces at once (the largest unshot "
+                        "power first, each with at least half of it), each from a snapshot "
+                        "taken before any of them shoots: what N idle workers do")
       ->capture_default_str();
   cmd_solve->add_option("--max-elements", solve.options.max_elements, "Element budget")
       ->capture_default_str();

@@ -85,7 +85,8 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"receiver_detail", o.receiver_detail},
                  {"visibility_draws", VisibilityDrawsName(o.fresh_visibility)},
                  {"cull", o.cull},
-                 {"order_seed", o.order_seed}};
+                 {"order_seed", o.order_seed},
+                 {"order_batch", o.order_batch}};
   const TransferCounters& c = stats.counters;
   j["stats"] = {{"wall_seconds", stats.wall_seconds},
                 {"convergence", stats.convergence},

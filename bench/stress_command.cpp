@@ -116,7 +116,8 @@ Draw MakeDraw(uint64_t seed, int run) {
 // The child solve of draw `d`: its parallel run, or (`sequential`) the sequential solve of
 // the same settings, reordered by `order_seed` when it is not 0.
 std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool sequential,
-                                   const std::string& json, int order_seed = 0) {
+                                   const std::string& json, int order_seed = 0,
+                                   int order_batch = 1) {
   std::vector<std::string> argv{hrad,          "solve",         d.scene,
                                 "--order",     std::to_string(d.order),
                                 "--epsilon",   Num(d.epsilon),  "--convergence",
@@ -136,6 +137,9 @@ std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool 
   if (d.fixed_mesh) argv.insert(argv.end(), {"--visibility-draws", "frozen"});
   if (sequential && order_seed != 0) {
     argv.insert(argv.end(), {"--order-seed", std::to_string(order_seed)});
+  }
+  if (sequential && order_batch != 1) {
+    argv.insert(argv.end(), {"--order-batch", std::to_string(order_batch)});
   }
   argv.insert(argv.end(), {"--json", json, "-q"});
   return argv;
@@ -316,6 +320,15 @@ int RunStressCommand(const StressArgs& args) {
           const std::string seed_json = (dir / ("order-" + std::to_string(seed) + ".json")).string();
           all = RunChild(SolveArgv(hrad, d, true, seed_json, seed), args.timeout).ok();
           if (all) seeds.push_back(ReadJson(seed_json));
+        }
+        // Concurrent shots: the sequential solve taking as many shots at once as the run has
+        // workers, each from a snapshot (SolveOptions::order_batch). Sixteen equal lamps on 16
+        // threads all shoot from the first state; the smaller shots make fewer links (42,145
+        // against 96,558 in transfer x16 on tiny-emitters:n=16) and another energy balance.
+        if (all && d.variant != "element" && d.threads > 1) {
+          const std::string batch_json = (dir / "batch.json").string();
+          all = RunChild(SolveArgv(hrad, d, true, batch_json, 0, d.threads), args.timeout).ok();
+          if (all) seeds.push_back(ReadJson(batch_json));
         }
         // Concurrent shots overshoot the target: a run that went further than the sequential
         // solve is compared with the sequential solve that goes as far too (hairline at

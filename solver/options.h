@@ -37,6 +37,14 @@ struct SolveOptions {
   // measure how much the answer depends on the order alone. Read by sequential shooting
   // (RunShooting) only; the parallel variants schedule their own (the CLI rejects both).
   int64_t order_seed = 0;
+  // Sequential shots taken at once. 1: one at a time. Otherwise each step takes up to this
+  // many surfaces, the largest unshot power first and every one with at least kOrderShare of
+  // it, and shoots each from a snapshot of its unshot light taken before any of them shoots;
+  // light they send one another arrives after all have shot. That is what as many idle
+  // workers of a parallel variant do at once, made reproducible: what concurrency alone does
+  // to the work and the answer (README, "Does the answer depend on the shooting order?").
+  // Read by RunShooting only; the CLI rejects it with a parallel variant or an order seed.
+  int order_batch = 1;
   // The jittered rays a link's visibility is estimated with (quick links' clear share, partial
   // links' dense rays). true ("fresh", the default): drawn again at each of the emitter's
   // shots (its shot count in the hash), so a link's few-ray error averages over the shots

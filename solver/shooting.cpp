@@ -23,6 +23,57 @@ int PerturbedTop(const SortedList& list, int64_t seed, int64_t shot, std::vector
   return candidates[h % candidates.size()];
 }
 
+// SolveOptions::order_batch: up to `batch` surfaces, the largest unshot power first, each
+// with at least kOrderShare of the top key.
+void BatchTop(const SortedList& list, int batch, std::vector<int>& out) {
+  list.CollectAtLeast(kOrderShare * list.TopKey(), &out);
+  std::sort(out.begin(), out.end(), [&](int a, int b) {
+    return list.Key(a) != list.Key(b) ? list.Key(a) > list.Key(b) : a < b;
+  });
+  if (static_cast<int>(out.size()) > batch) out.resize(batch);
+}
+
+// One step of SolveOptions::order_batch: every surface of `batch` shoots from a snapshot of
+// its unshot light, as concurrent workers do. A transfer into another member waits, as a
+// variant defers one into a surface that is shooting, until every member has shot and
+// cleared its unshot light.
+void ShootBatch(Solver& solver, const std::vector<int>& batch, int64_t first_shot,
+                TransferContext& ctx, SortedList& list) {
+  std::vector<Element*> snapshots;
+  for (int e : batch) {
+    solver.Flush(e, solver.root(e));
+    snapshots.push_back(DeepCopyHierarchy(solver.root(e), solver.layout(e), *ctx.allocator));
+  }
+  auto member = [&](int r) { return std::find(batch.begin(), batch.end(), r) != batch.end(); };
+  std::vector<std::vector<int>> deferred(batch.size());
+  std::vector<int> receivers;
+  ctx.emitter_source = nullptr;  // each snapshot is whole
+  auto shoot = [&](size_t i, int r) {
+    solver.Transfer(batch[i], snapshots[i], r, solver.root(r), ctx);
+    solver.RecordIncident(r, ctx.incident);
+    solver.PushPull(r, solver.root(r));
+    list.Update(r, solver.UnshotPower(r, solver.root(r)));
+  };
+  for (size_t i = 0; i < batch.size(); ++i) {
+    solver.ShotReceivers(batch[i], snapshots[i], first_shot + static_cast<int64_t>(i), ctx,
+                         receivers);
+    for (int r : receivers) {
+      if (member(r)) {
+        deferred[i].push_back(r);
+      } else {
+        shoot(i, r);
+      }
+    }
+  }
+  for (int e : batch) {
+    solver.ClearUnshot(e, solver.root(e));
+    list.Update(e, 0);
+  }
+  for (size_t i = 0; i < batch.size(); ++i)
+    for (int r : deferred[i]) shoot(i, r);
+  for (size_t i = 0; i < batch.size(); ++i) FreeHierarchy(snapshots[i], solver.layout(batch[i]));
+}
+
 }  // namespace
 
 SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
@@ -44,6 +95,15 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
   };
   const double target = solver.options().convergence;
   std::vector<int> receivers, candidates;
+  auto report = [&] {
+    if (!progress) return;
+    const auto now = Clock::now();
+    if (now - last_report > std::chrono::milliseconds(500)) {
+      last_report = now;
+      progress({stats.shooting_iterations, convergence(), solver.element_count(),
+                std::chrono::duration<double>(now - start).count()});
+    }
+  };
   while (convergence() < target) {
     if (stats.shooting_iterations >= solver.options().max_shots) {
       stats.stopped_at_max_shots = true;
@@ -51,6 +111,15 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
     }
     int e = list.Top();
     if (e < 0 || !(list.TopKey() > 0)) break;
+    if (solver.options().order_batch > 1) {
+      BatchTop(list, solver.options().order_batch, candidates);
+      ShootBatch(solver, candidates, stats.shooting_iterations, ctx, list);
+      const int64_t before = stats.shooting_iterations;
+      stats.shooting_iterations += static_cast<int64_t>(candidates.size());
+      if (stats.shooting_iterations / 256 != before / 256) list.Resum();
+      report();
+      continue;
+    }
     if (solver.options().order_seed != 0)
       e = PerturbedTop(list, solver.options().order_seed, stats.shooting_iterations, candidates);
     Element* emitter = solver.root(e);
@@ -74,14 +143,7 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
     solver.ClearUnshot(e, emitter);
     list.Update(e, 0);
     if (++stats.shooting_iterations % 256 == 0) list.Resum();
-    if (progress) {
-      const auto now = Clock::now();
-      if (now - last_report > std::chrono::milliseconds(500)) {
-        last_report = now;
-        progress({stats.shooting_iterations, convergence(), solver.element_count(),
-                  std::chrono::duration<double>(now - start).count()});
-      }
-    }
+    report();
   }
   solver.FlushAll();
   list.Resum();

@@ -105,6 +105,20 @@ TEST(Cli, OrderSeedIsRecorded) {
   EXPECT_EQ(nlohmann::json::parse(Read(json))["config"]["order_seed"], 5);
 }
 
+TEST(Cli, OrderBatchIsRecordedAndChecked) {
+  const fs::path json = Dir() / "batched.json";
+  const CommandRun r = Hrad("solve cornell -q --epsilon 1e-2 --order-batch 4 --json " + json.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(Read(json))["config"]["order_batch"], 4);
+  const CommandRun zero = Hrad("solve cornell --order-batch 0");
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.output.find("order-batch must be at least 1"), std::string::npos) << zero.output;
+  const CommandRun parallel = Hrad("solve cornell --variant emitter --threads 2 --order-batch 2");
+  EXPECT_EQ(parallel.status, 2);
+  EXPECT_NE(parallel.output.find("schedules its own"), std::string::npos) << parallel.output;
+  EXPECT_EQ(Hrad("solve cornell --order-batch 2 --order-seed 1").status, 2);
+}
+
 TEST(Cli, VisibilityDrawsAreRecordedAndChecked) {
   const fs::path json = Dir() / "fresh.json";
   const CommandRun r =

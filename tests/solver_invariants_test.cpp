@@ -265,6 +265,41 @@ TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
   EXPECT_TRUE(reordered);
 }
 
+// SolveOptions::order_batch: several surfaces shoot at once, each from a snapshot, as idle
+// workers do. Reproducible, converged, and the answer within 1 % of the paper's order; and
+// the smaller shots make fewer links, as concurrency does (16 equal lamps, 16 at once:
+// 62,692 links against 96,558 one at a time; emitter x16 made 47,091, transfer x16 42,145).
+TEST(ShootingOrder, BatchShootsFromSnapshotsReproduciblyAndKeepsTheAnswer) {
+  SolveOptions o;
+  o.epsilon = 1e-4;
+  const auto paper = testing::Solve(MakeBuiltinScene("cornell"), o);
+  o.order_batch = 4;
+  const auto a = testing::Solve(MakeBuiltinScene("cornell"), o);
+  const auto b = testing::Solve(MakeBuiltinScene("cornell"), o);
+  EXPECT_GE(a.stats.convergence, o.convergence);
+  EXPECT_EQ(a.stats.counters.links, b.stats.counters.links);
+  bool reordered = a.stats.counters.links != paper.stats.counters.links;
+  for (size_t i = 0; i < paper.surfaces.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(a.surfaces[i].radiosity[c], b.surfaces[i].radiosity[c]);  // same bits
+      reordered |= a.surfaces[i].radiosity[c] != paper.surfaces[i].radiosity[c];
+      const double want = paper.surfaces[i].radiosity[c];
+      if (want < 1e-3 * paper.surfaces[0].radiosity[0]) continue;  // black channels
+      EXPECT_NEAR(a.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
+    }
+  EXPECT_TRUE(reordered);
+
+  SolveOptions t;
+  t.epsilon = 3e-3;
+  t.convergence = 0.99;
+  const auto one = testing::Solve(MakeBuiltinScene("tiny-emitters:n=16"), t);
+  t.order_batch = 16;
+  const auto sixteen = testing::Solve(MakeBuiltinScene("tiny-emitters:n=16"), t);
+  EXPECT_GE(sixteen.stats.convergence, t.convergence);
+  EXPECT_EQ(sixteen.stats.elements, one.stats.elements);  // nothing here refines by the shot
+  EXPECT_LT(sixteen.stats.counters.links, 0.8 * one.stats.counters.links);
+}
+
 // On the mesh geometry alone forces (epsilon 1: the oracle refines nothing) another order
 // gives the same elements and, converged, every surface within 1 % (at 0.9999 light left
 // unshot in the drawers already moves some by 1.2 %): the premise of the variants test's
