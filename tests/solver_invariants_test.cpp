@@ -243,6 +243,24 @@ TEST(Stability, ThinTouchingFurnitureStaysBoundedAtOrder3) {
     }
 }
 
+// Another sequential order, solved twice (`a`, `b`): converged, the same bits both times, not
+// the paper's order's answer, and every lit channel within 1 % of it.
+void ExpectReorderedAndReproducible(const testing::Solved& paper, const testing::Solved& a,
+                                    const testing::Solved& b, double convergence) {
+  EXPECT_GE(a.stats.convergence, convergence);
+  bool reordered = a.stats.shooting_iterations != paper.stats.shooting_iterations ||
+                   a.stats.counters.links != paper.stats.counters.links;
+  for (size_t i = 0; i < paper.surfaces.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(a.surfaces[i].radiosity[c], b.surfaces[i].radiosity[c]);  // same order, same bits
+      reordered |= a.surfaces[i].radiosity[c] != paper.surfaces[i].radiosity[c];
+      const double want = paper.surfaces[i].radiosity[c];
+      if (want < 1e-3 * paper.surfaces[0].radiosity[0]) continue;  // black channels
+      EXPECT_NEAR(a.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
+    }
+  EXPECT_TRUE(reordered);
+}
+
 // SolveOptions::order_seed draws each shot among the surfaces with at least half the
 // largest unshot power: a reproducible other order, which still converges to the answer.
 TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
@@ -250,19 +268,8 @@ TEST(ShootingOrder, SeedReordersReproduciblyAndKeepsTheAnswer) {
   o.epsilon = 1e-4;
   const auto paper = testing::Solve(MakeBuiltinScene("cornell"), o);
   o.order_seed = 7;
-  const auto a = testing::Solve(MakeBuiltinScene("cornell"), o);
-  const auto b = testing::Solve(MakeBuiltinScene("cornell"), o);
-  EXPECT_GE(a.stats.convergence, o.convergence);
-  bool reordered = a.stats.shooting_iterations != paper.stats.shooting_iterations;
-  for (size_t i = 0; i < paper.surfaces.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_EQ(a.surfaces[i].radiosity[c], b.surfaces[i].radiosity[c]);  // same seed, same bits
-      reordered |= a.surfaces[i].radiosity[c] != paper.surfaces[i].radiosity[c];
-      const double want = paper.surfaces[i].radiosity[c];
-      if (want < 1e-3 * paper.surfaces[0].radiosity[0]) continue;  // black channels
-      EXPECT_NEAR(a.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
-    }
-  EXPECT_TRUE(reordered);
+  ExpectReorderedAndReproducible(paper, testing::Solve(MakeBuiltinScene("cornell"), o),
+                                 testing::Solve(MakeBuiltinScene("cornell"), o), o.convergence);
 }
 
 // SolveOptions::order_batch: several surfaces shoot at once, each from a snapshot, as idle
@@ -274,20 +281,8 @@ TEST(ShootingOrder, BatchShootsFromSnapshotsReproduciblyAndKeepsTheAnswer) {
   o.epsilon = 1e-4;
   const auto paper = testing::Solve(MakeBuiltinScene("cornell"), o);
   o.order_batch = 4;
-  const auto a = testing::Solve(MakeBuiltinScene("cornell"), o);
-  const auto b = testing::Solve(MakeBuiltinScene("cornell"), o);
-  EXPECT_GE(a.stats.convergence, o.convergence);
-  EXPECT_EQ(a.stats.counters.links, b.stats.counters.links);
-  bool reordered = a.stats.counters.links != paper.stats.counters.links;
-  for (size_t i = 0; i < paper.surfaces.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_EQ(a.surfaces[i].radiosity[c], b.surfaces[i].radiosity[c]);  // same bits
-      reordered |= a.surfaces[i].radiosity[c] != paper.surfaces[i].radiosity[c];
-      const double want = paper.surfaces[i].radiosity[c];
-      if (want < 1e-3 * paper.surfaces[0].radiosity[0]) continue;  // black channels
-      EXPECT_NEAR(a.surfaces[i].radiosity[c], want, 0.01 * want) << paper.surfaces[i].name;
-    }
-  EXPECT_TRUE(reordered);
+  ExpectReorderedAndReproducible(paper, testing::Solve(MakeBuiltinScene("cornell"), o),
+                                 testing::Solve(MakeBuiltinScene("cornell"), o), o.convergence);
 
   SolveOptions t;
   t.epsilon = 3e-3;
