@@ -114,7 +114,8 @@ Draw MakeDraw(uint64_t seed, int run) {
 }
 
 // The child solve of draw `d`: its parallel run, or (`sequential`) the sequential solve of
-// the same settings, reordered by `order_seed` when it is not 0.
+// the same settings, reordered by `order_seed` when it is not 0 or batched by `order_batch`
+// when it is not 1.
 std::vector<std::string> SolveArgv(const std::string& hrad, const Draw& d, bool sequential,
                                    const std::string& json, int order_seed = 0,
                                    int order_batch = 1) {
