@@ -120,6 +120,9 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
   j["energy"] = {{"emitted", RgbJson(e.emitted)},
                  {"absorbed", RgbJson(e.absorbed)},
                  {"unshot", RgbJson(e.unshot)},
+                 {"overdelivered", RgbJson(e.overdelivered)},
+                 {"debts", e.debts},
+                 {"owed", RgbJson(e.owed)},
                  {"absorbed_complete", complete}};
   nlohmann::json surfaces = nlohmann::json::array();
   for (const SurfaceResult& s : solver.SurfaceResults())

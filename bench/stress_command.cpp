@@ -163,11 +163,14 @@ double EnergyGain(const nlohmann::json& result) {
   return std::isfinite(gain) ? gain : 0;
 }
 
+// No solve may create energy: absorbed + unshot <= emitted (1 + 1e-4). The core's
+// conservation account (Solver::SettleShot) holds every shot of every variant to it, in any
+// order, so a gain is a failure whatever the sequential solve does.
+constexpr double kGainLimit = 1e-4;
+
 // Why the run's result is wrong, or "" if it passed. `ref` is the sequential solve of the
-// same settings. The core itself creates some energy where its quadrature is coarse (a
-// fixed mesh between surfaces a hair apart: README, "Randomized stress"); a parallel run may
-// create no more than it, within 1e-3. On the fixed mesh the elements and the answer must
-// be the sequential ones too. `kind` gets the failure's class.
+// same settings: on the fixed mesh the elements and the answer must be its too. `kind` gets
+// the failure's class.
 std::string Check(const Draw& d, const nlohmann::json& run, const nlohmann::json& ref,
                   std::string* kind) {
   const auto& stats = run["stats"];
@@ -177,8 +180,8 @@ std::string Check(const Draw& d, const nlohmann::json& run, const nlohmann::json
     return "stopped at convergence " + Num(stats["convergence"].get<double>()) + " of " +
            Num(d.convergence);
   }
-  const double gain = EnergyGain(run), core = std::fmax(0.0, EnergyGain(ref));
-  if (gain > core + 1e-3) {
+  const double gain = EnergyGain(run), core = EnergyGain(ref);
+  if (gain > kGainLimit) {
     *kind = "energy_gained";
     return "created " + Num(100 * gain) + " % of the emitted energy, the sequential solve " +
            Num(100 * core) + " %";
@@ -215,18 +218,14 @@ std::string Check(const Draw& d, const nlohmann::json& run, const nlohmann::json
   return "";
 }
 
-// The sequential solver is itself order-sensitive (README, "Known problems"): a result that
-// one of kOrderSeeds reordered sequential solves reaches too (or the sequential solve run to
-// the convergence the run reached) is the core's, not the variant's. True if `run` lies
-// within the envelope of `seeds` (energy created at most theirs + 1e-3; on the fixed mesh
-// every surface with 1e-3 of a channel's power within [min - 2 %, max + 2 %] of theirs).
+// The sequential solver is itself order-sensitive (README, "Known problems"): an answer on
+// the fixed mesh that one of kOrderSeeds reordered sequential solves reaches too (or the
+// sequential solve run to the convergence the run reached) is the core's, not the
+// variant's. True if every surface of `run` with 1e-3 of a channel's power lies within
+// [min - 2 %, max + 2 %] of `seeds`'.
 constexpr int kOrderSeeds = 8;
 
-bool WithinOrderings(const Draw& d, const nlohmann::json& run, const std::vector<nlohmann::json>& seeds) {
-  double most = -INFINITY;
-  for (const auto& s : seeds) most = std::fmax(most, EnergyGain(s));
-  if (EnergyGain(run) > std::fmax(0.0, most) + 1e-3) return false;
-  if (!d.fixed_mesh) return true;
+bool WithinOrderings(const nlohmann::json& run, const std::vector<nlohmann::json>& seeds) {
   const auto& got = run["surfaces"];
   for (size_t i = 0; i < got.size(); ++i) {
     for (int c = 0; c < 3; ++c) {
@@ -279,7 +278,7 @@ int RunStressCommand(const StressArgs& args) {
   nlohmann::json failures = nlohmann::json::array();
   std::map<std::string, std::string> references;  // sequential settings -> its JSON
   int passed = 0;
-  double core_gain = 0;  // the most energy any sequential reference created
+  double core_gain = -INFINITY;  // the most energy any sequential reference created
   int order_dependent = 0;  // off the paper-order answer, within sequential reorderings
   for (int k = 0; k < args.runs; ++k) {
     const Draw d = MakeDraw(args.seed, k);
@@ -313,7 +312,7 @@ int RunStressCommand(const StressArgs& args) {
         core_gain = std::fmax(core_gain, EnergyGain(ReadJson(ref_json)));
       }
       why = Check(d, result, ReadJson(it->second), &kind);
-      if (kind == "energy_gained" || kind == "disagreement") {
+      if (kind == "disagreement") {
         // Does the sequential solver, reordered, get there too?
         std::vector<nlohmann::json> seeds{ReadJson(it->second)};
         bool all = true;
@@ -344,7 +343,7 @@ int RunStressCommand(const StressArgs& args) {
           all = RunChild(SolveArgv(hrad, further, true, further_json), args.timeout).ok();
           if (all) seeds.push_back(ReadJson(further_json));
         }
-        if (all && WithinOrderings(d, result, seeds)) {
+        if (all && WithinOrderings(result, seeds)) {
           ++order_dependent;
           if (!args.quiet) {
             std::fprintf(stderr, "stress: run %d is order-dependent, not a failure (%s; the "

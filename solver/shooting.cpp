@@ -40,9 +40,13 @@ void BatchTop(const SortedList& list, int batch, std::vector<int>& out) {
 void ShootBatch(Solver& solver, const std::vector<int>& batch, int64_t first_shot,
                 TransferContext& ctx, SortedList& list) {
   std::vector<Element*> snapshots;
-  for (int e : batch) {
+  std::vector<Rgb> shot(batch.size()), delivered(batch.size(), Rgb{0, 0, 0});
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const int e = batch[i];
     solver.Flush(e, solver.root(e));
+    solver.RepayDebt(e, solver.root(e));
     snapshots.push_back(DeepCopyHierarchy(solver.root(e), solver.layout(e), *ctx.allocator));
+    shot[i] = solver.UnshotPowerRgb(e, snapshots.back());
   }
   auto member = [&](int r) { return std::find(batch.begin(), batch.end(), r) != batch.end(); };
   std::vector<std::vector<int>> deferred(batch.size());
@@ -51,6 +55,7 @@ void ShootBatch(Solver& solver, const std::vector<int>& batch, int64_t first_sho
   auto shoot = [&](size_t i, int r) {
     solver.Transfer(batch[i], snapshots[i], r, solver.root(r), ctx);
     solver.RecordIncident(r, ctx.incident);
+    for (int c = 0; c < kChannels; ++c) delivered[i][c] += ctx.incident[c];
     solver.PushPull(r, solver.root(r));
     list.Update(r, solver.UnshotPower(r, solver.root(r)));
   };
@@ -71,7 +76,11 @@ void ShootBatch(Solver& solver, const std::vector<int>& batch, int64_t first_sho
   }
   for (size_t i = 0; i < batch.size(); ++i)
     for (int r : deferred[i]) shoot(i, r);
-  for (size_t i = 0; i < batch.size(); ++i) FreeHierarchy(snapshots[i], solver.layout(batch[i]));
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const int e = batch[i];
+    solver.Owe(e, solver.SettleShot(shot[i], delivered[i]));
+    FreeHierarchy(snapshots[i], solver.layout(e));
+  }
 }
 
 }  // namespace
@@ -124,6 +133,7 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
       e = PerturbedTop(list, solver.options().order_seed, stats.shooting_iterations, candidates);
     Element* emitter = solver.root(e);
     solver.Flush(e, emitter);  // its subtree is read as the emitter
+    solver.RepayDebt(e, emitter);
     solver.ShotReceivers(e, emitter, stats.shooting_iterations, ctx, receivers);
     // The emitter shoots from a lazy copy of itself, as every parallel variant's workers do:
     // where a transfer refines the emitter side, the children are scratch, freed after the
@@ -132,15 +142,19 @@ SolveStats RunShooting(Solver& solver, const ProgressFn& progress) {
     // cannot keep them, would not match (issue 13).
     Element* shooter = CopyRoot(emitter, solver.layout(e), *ctx.allocator);
     ctx.emitter_source = emitter;
+    const Rgb shot = solver.UnshotPowerRgb(e, emitter);
+    Rgb delivered{0, 0, 0};
     for (int r : receivers) {
       solver.Transfer(e, shooter, r, solver.root(r), ctx);
       solver.RecordIncident(r, ctx.incident);
+      for (int c = 0; c < kChannels; ++c) delivered[c] += ctx.incident[c];
       solver.PushPull(r, solver.root(r));
       list.Update(r, solver.UnshotPower(r, solver.root(r)));
     }
     ctx.emitter_source = nullptr;
     FreeHierarchy(shooter, solver.layout(e));
     solver.ClearUnshot(e, emitter);
+    solver.Owe(e, solver.SettleShot(shot, delivered));
     list.Update(e, 0);
     if (++stats.shooting_iterations % 256 == 0) list.Resum();
     report();

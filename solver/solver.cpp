@@ -88,6 +88,9 @@ Solver::Solver(Scene scene, const SolveOptions& options)
   pending_.assign(static_cast<size_t>(n) * kChannels * kMaxBasis, 0.0f);
   has_pending_.assign(n, 0);
   absorbed_.assign(n, Rgb{0, 0, 0});
+  overdelivered_.assign(n, Rgb{0, 0, 0});
+  owed_.assign(n, Rgb{0, 0, 0});
+  debts_.assign(n, 0);
   // Only fresh draws read the shot counts: frozen runs allocate and count nothing more (an
   // extra array moved the heap's layout, and cachegrind's simulated D1 misses with it, by
   // 13.5 % on one regression case).
@@ -125,9 +128,20 @@ void Solver::Initialize(TransferContext& ctx) {
         for (int c = 0; c < kChildren; ++c) stack.push_back(l.Child(e, c));
     }
     absorbed_[i] = {0, 0, 0};
+    overdelivered_[i] = {0, 0, 0};
+    owed_[i] = {0, 0, 0};
+    debts_[i] = 0;
     if (shots_) shots_[i].store(0, std::memory_order_relaxed);  // ClearUnshot counted one
   }
-  if (!effects_.direct_light) return;
+  if (effects_.direct_light) GatherAllDirectLight(ctx);
+  // The conservation account (SettleShot) starts from what direct light left: the
+  // point lights' power that reached no surface is lost, and only that.
+  const EnergyAccount start = Energy();
+  for (int c = 0; c < kChannels; ++c)
+    gain_[c].store(start.absorbed[c] + start.unshot[c] - start.emitted[c], std::memory_order_relaxed);
+}
+
+void Solver::GatherAllDirectLight(TransferContext& ctx) {
   for (const PointLight& light : scene_.point_lights) {
     for (int i = 0; i < patch_count(); ++i) {
       const bool black = MaxComponent(reflectance_[i]) <= 0;
@@ -317,6 +331,73 @@ double Solver::UnshotPower(int patch, const Element* root) const {
   return Mean(UnshotPowerRgb(patch, root));
 }
 
+Rgb Solver::SettleShot(const Rgb& shot, const Rgb& delivered) {
+  Rgb excess{0, 0, 0};
+  for (int c = 0; c < kChannels; ++c) {
+    double gain = gain_[c].load(std::memory_order_relaxed), next;
+    do {
+      next = gain + delivered[c] - shot[c];
+      excess[c] = std::max(0.0, next);
+    } while (!gain_[c].compare_exchange_weak(gain, std::min(0.0, next), std::memory_order_relaxed));
+  }
+  return excess;
+}
+
+void Solver::Owe(int patch, const Rgb& excess) {
+  if (!(excess[0] > 0 || excess[1] > 0 || excess[2] > 0)) return;
+  ++debts_[patch];
+  for (int c = 0; c < kChannels; ++c) {
+    overdelivered_[patch][c] += excess[c];
+    owed_[patch][c] += excess[c];
+  }
+}
+
+void Solver::RepayDebt(int patch, Element* root) {
+  Rgb& owed = owed_[patch];
+  if (!(owed[0] > 0 || owed[1] > 0 || owed[2] > 0)) return;
+  Flush(patch, root);  // every level then holds all of its light
+  const Rgb power = UnshotPowerRgb(patch, root);
+  double keep[kChannels];
+  bool any = false;
+  for (int c = 0; c < kChannels; ++c) {
+    keep[c] = 1;
+    if (!(owed[c] > 0) || !(power[c] > 0)) continue;
+    if (owed[c] < power[c]) {  // repaid in full
+      keep[c] = 1 - owed[c] / power[c];
+      owed[c] = 0;
+    } else {  // all of this channel's light goes, the rest stays owed
+      keep[c] = 0;
+      owed[c] -= power[c];
+    }
+    any = true;
+  }
+  if (!any) return;
+  // Every coefficient of every level; each leaf's unshot energy (its squared norm, channels
+  // summed) recomputed, and each parent's summed from its children's after them.
+  const ElementLayout& l = layout(patch);
+  const int n = l.count();
+  std::vector<std::pair<Element*, bool>> stack = {{root, false}};  // (element, children done)
+  while (!stack.empty()) {
+    auto [e, children_done] = stack.back();
+    if (!e->IsLeaf() && !children_done) {
+      stack.back().second = true;
+      for (int c = 0; c < kChildren; ++c) stack.push_back({l.Child(e, c), false});
+      continue;
+    }
+    stack.pop_back();
+    float* u = l.Unshot(e);
+    for (int c = 0; c < kChannels; ++c)
+      for (int j = 0; j < n; ++j) u[c * n + j] = static_cast<float>(u[c * n + j] * keep[c]);
+    double energy = 0;
+    if (e->IsLeaf()) {
+      energy = SquaredNorm(u, kChannels * n);
+    } else {
+      for (int c = 0; c < kChildren; ++c) energy += l.Child(e, c)->unshot_energy;
+    }
+    e->unshot_energy = static_cast<float>(energy);
+  }
+}
+
 void Solver::RecordIncident(int receiver, const Rgb& incident) {
   for (int c = 0; c < kChannels; ++c)
     absorbed_[receiver][c] += (1 - reflectance_[receiver][c]) * incident[c];
@@ -336,7 +417,7 @@ std::vector<SurfaceResult> Solver::SurfaceResults() const {
       r.area += geometry_[i].area;
       for (int c = 0; c < kChannels; ++c) {
         r.radiosity[c] += b[c * l.count()] * sqrt_a;  // integral of B over the patch
-        r.unshot[c] += u[c * l.count()] * sqrt_a;
+        r.unshot[c] += u[c * l.count()] * sqrt_a - owed_[i][c];
       }
       const HierarchyCounts hc = CountHierarchy(roots_[i], l);
       r.elements += hc.elements;
@@ -355,8 +436,11 @@ EnergyAccount Solver::Energy() const {
     const Rgb u = UnshotPowerRgb(i, roots_[i]);
     for (int c = 0; c < kChannels; ++c) {
       e.absorbed[c] += absorbed_[i][c];
-      e.unshot[c] += u[c];
+      e.unshot[c] += u[c] - owed_[i][c];
+      e.overdelivered[c] += overdelivered_[i][c];
+      e.owed[c] += owed_[i][c];
     }
+    e.debts += debts_[i];
   }
   return e;
 }

@@ -68,7 +68,12 @@ struct SurfaceResult {
 struct EnergyAccount {
   Rgb emitted{0, 0, 0};   // surface emission + point lights, W
   Rgb absorbed{0, 0, 0};  // by simulated receivers (and direct light), W
-  Rgb unshot{0, 0, 0};    // still to be shot, W
+  Rgb unshot{0, 0, 0};    // still to be shot, less what is still owed, W
+  // What shots delivered beyond what the conservation account allowed (Solver::SettleShot),
+  // W; how many shots did; and of it what is still owed (not yet taken from a later shot).
+  Rgb overdelivered{0, 0, 0};
+  int64_t debts = 0;
+  Rgb owed{0, 0, 0};
 };
 
 class Solver {
@@ -162,7 +167,29 @@ class Solver {
   uint32_t shots(int patch) const {
     return shots_ ? shots_[patch].load(std::memory_order_relaxed) : 0;
   }
-  // Unshot power of a hierarchy, mean over channels (W), from its root.
+  // Conservation. `shot` is the unshot power an emitter shot (UnshotPowerRgb of its
+  // hierarchy when it shot, after RepayDebt) and `delivered` what its transfers brought
+  // their receivers (their ctx.incident, summed); call once per shot, from any thread. A
+  // shot may deliver more than it shot: each link may misplace up to the oracle's
+  // threshold, a weak shot's links are coarse, and in a closed scene the errors of either
+  // sign (2.6 % of a shot, standard deviation, in the furnished box at order 1) add up like
+  // a random walk, to a gain of 0.1 % after 2,000 shots. The solver keeps the running
+  // account of every shot, gain = absorbed + unshot - emitted per channel (unshot net of
+  // what is owed); what would take it above 0 is the shot's excess, returned (>= 0 per
+  // channel; the account then stands at 0), for the emitter to owe (Owe). So no run
+  // creates energy. Taken per shot instead (every shot's excess owed, none of its
+  // shortfall kept), the furnished box lost 1.8 % of its energy at order 1.
+  Rgb SettleShot(const Rgb& shot, const Rgb& delivered);
+  // The emitter owes `excess` (SettleShot's): its next shots send that much less (with the
+  // patch's lock held, or single-threaded). Counted in Energy().
+  void Owe(int patch, const Rgb& excess);
+  // Before the patch shoots (with its lock held): what it owes is taken from its unshot
+  // light, each channel scaled down by the same factor everywhere (never below 0, so no
+  // shot sends negative light); what its light cannot cover stays owed. Flushes the patch.
+  void RepayDebt(int patch, Element* root);
+  const Rgb& owed(int patch) const { return owed_[patch]; }
+  // Unshot power of a hierarchy, mean over channels (W), from its root (not net of what
+  // the patch owes: the sorted list's key).
   double UnshotPower(int patch, const Element* root) const;
   Rgb UnshotPowerRgb(int patch, const Element* root) const;
   // Records what a receiver absorbed from ctx.incident (call with the receiver's lock held).
@@ -187,6 +214,7 @@ class Solver {
     return s == Shape::kTriangle ? triangle_layout_ : square_layout_;
   }
   void GatherDirectLight(const PointLight& light, int patch, TransferContext& ctx);
+  void GatherAllDirectLight(TransferContext& ctx);
   void NoteSubdivision() const { element_count_.fetch_add(kChildren, std::memory_order_relaxed); }
   // Moves the radiosity PushPull deferred for `patch` (its first `count` coefficients) into
   // `down` and clears it; false if there is none.
@@ -201,6 +229,10 @@ class Solver {
   mutable std::vector<float> pending_;  // per patch: radiosity the subtree still lacks
   mutable std::vector<uint8_t> has_pending_;
   std::vector<Rgb> absorbed_;
+  std::vector<Rgb> overdelivered_;  // per patch, see Owe
+  std::vector<Rgb> owed_;
+  std::atomic<double> gain_[kChannels] = {0, 0, 0};  // see SettleShot
+  std::vector<int64_t> debts_;
   mutable std::unique_ptr<std::atomic<uint32_t>[]> shots_;  // per patch, see shots()
   std::vector<Vec3> centre_;  // bounding sphere of each patch
   std::vector<double> radius_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "scenes/builtin.h"
 #include "scenes/reference_form_factor.h"
@@ -49,11 +50,7 @@ TEST_P(ClosedFurnace, EveryWallWithinAPercentAndNoEnergyGained) {
   o.convergence = 0.9999;
   const auto r = testing::Solve(MakeBuiltinScene(spec), o);
   EXPECT_GE(r.stats.convergence, 0.9999);
-  // The elongated box gains 1.2e-4 at order 2 (measured), just past the 1e-4 aimed at.
-  const double gain_limit = flat_limit || (order == 2 && std::string(spec).find("length") != std::string::npos)
-                                ? 2e-4
-                                : 1e-4;
-  EXPECT_LE(Gain(r.energy), gain_limit) << spec << " order " << order;
+  testing::ExpectNoEnergyGained(r.energy, std::string(spec) + " order " + std::to_string(order));
   for (const ExactRadiosity& want : BuiltinExactAnswers(spec))
     for (int c = 0; c < 3; ++c)
       EXPECT_LT(testing::RelativeError(r.Get(want.surface).radiosity[c], want.radiosity), tolerance)
@@ -90,10 +87,8 @@ TEST(ClosedScenes, CoarsestToleranceGainsNoEnergyInAnyShootingOrder) {
         o.convergence = 0.99999;
         o.order_seed = seed;
         const auto r = testing::Solve(MakeBuiltinScene(spec), o);
-        // Measured after: at most 1.39 % at reflectance 0.99 (the emitters' light taken as its
-        // mean over each wall, as the quick node rule takes it), 1.02 % at 0.95.
-        const double limit = std::string(spec).find("0.99") != std::string::npos ? 0.02 : 0.015;
-        EXPECT_LE(Gain(r.energy), limit) << spec << " order " << order << " seed " << seed;
+        testing::ExpectNoEnergyGained(r.energy, std::string(spec) + " order " + std::to_string(order) +
+                                                    " seed " + std::to_string(seed));
       }
 }
 
@@ -106,8 +101,8 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
     o.order = order;
     o.convergence = 0.9999;
     const auto r = testing::Solve(testing::BoxWithOccluder(), o);
-    EXPECT_LE(Gain(r.energy), 1.5e-3) << "order " << order;
-    EXPECT_GE(Gain(r.energy), -1.5e-3) << "order " << order;
+    testing::ExpectNoEnergyGained(r.energy, "order " + std::to_string(order));
+    EXPECT_GE(Loss(r.energy), -1.5e-3) << "order " << order;
   }
 }
 
@@ -171,6 +166,72 @@ TEST(ClosedScenes, CoplanarRugIsLiftedAndGainsNoEnergy) {
     EXPECT_LE(Gain(r.energy), 1e-4) << "order " << order;
     EXPECT_GE(Gain(r.energy), -0.02) << "order " << order;
   }
+}
+
+// The conservation account (Solver::SettleShot): a shot's excess is owed only where it takes
+// absorbed + unshot above what was emitted; what a surface owes is taken from its next shot,
+// each channel scaled evenly (every level, the leaves too), and what its light cannot cover
+// stays owed, counted in the energy account.
+TEST(Conservation, ADebtIsOwedOnlyPastWhatWasEmittedAndRepaidFromTheNextShot) {
+  Solver s(testing::Furnace(0.5, 1), SolveOptions{});
+  const int e = 0;
+  const ElementLayout& l = s.layout(e);
+  Element* root = s.root(e);
+  Subdivide(root, s.geometry(e).shape, l, s.allocator());
+  Subdivide(l.Child(root, 2), s.geometry(e).shape, l, s.allocator());
+  TransferContext ctx;
+  ctx.allocator = &s.allocator();
+  s.Initialize(ctx);  // closed, no point light: the account starts at 0
+  auto expect_rgb = [](const Rgb& got, const Rgb& want, const char* what) {
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-6) << what << " channel " << c;
+  };
+  // 0.1 W short, then 0.25 W over: 0.15 W past the account.
+  expect_rgb(s.SettleShot({1, 1, 1}, {0.9, 0.9, 0.9}), {0, 0, 0}, "a shortfall");
+  expect_rgb(s.SettleShot({1, 1, 1}, {1.25, 1.25, 1.25}), {0.15, 0.15, 0.15}, "past it");
+  // The account stands at 0 now: the next excess is owed whole, one channel alone too.
+  expect_rgb(s.SettleShot({2, 1, 1}, {2.05, 1, 0.5}), {0.05, 0, 0}, "at 0");
+  // Channel 2 is 0.5 W short since: room for 0.3 W more.
+  expect_rgb(s.SettleShot({1, 1, 1}, {1.3, 1.3, 1.3}), {0.3, 0.3, 0}, "with room");
+
+  const double area = s.geometry(e).area;  // emission 1: 1 W per channel unshot
+  s.Owe(e, {0.3, 0, 0.6});
+  s.RepayDebt(e, root);
+  expect_rgb(s.UnshotPowerRgb(e, root), {0.7, 1, 0.4}, "after repaying");
+  expect_rgb(s.owed(e), {0, 0, 0}, "owed after repaying");
+  // Every element holds the scaled emission, constant: phi_0's coefficient alone, and the
+  // root's unshot energy is its leaves'.
+  std::vector<const Element*> stack = {root};
+  double leaf_energy = 0;
+  int leaves = 0;
+  while (!stack.empty()) {
+    const Element* x = stack.back();
+    stack.pop_back();
+    const float* u = l.Unshot(x);
+    const double a = ElementFrame(s.geometry(e), *x).area;
+    EXPECT_NEAR(u[0] / std::sqrt(a), 0.7 / area, 1e-6);
+    EXPECT_NEAR(u[l.count()] / std::sqrt(a), 1 / area, 1e-6);
+    EXPECT_NEAR(u[2 * l.count()] / std::sqrt(a), 0.4 / area, 1e-6);
+    if (x->IsLeaf()) {
+      ++leaves;
+      leaf_energy += SquaredNorm(u, 3 * l.count());
+    } else {
+      for (int c = 0; c < kChildren; ++c) stack.push_back(l.Child(x, c));
+    }
+  }
+  EXPECT_EQ(leaves, 7);
+  EXPECT_NEAR(root->unshot_energy, leaf_energy, 1e-6 * leaf_energy);
+  // More than its light: all of channel 0 goes, the rest stays owed, and the account counts
+  // it against the unshot light.
+  const double unshot_before = s.Energy().unshot[0];
+  s.Owe(e, {2, 0, 0});
+  s.RepayDebt(e, root);
+  expect_rgb(s.UnshotPowerRgb(e, root), {0, 1, 0.4}, "after repaying in part");
+  expect_rgb(s.owed(e), {1.3, 0, 0}, "owed after repaying in part");
+  const EnergyAccount account = s.Energy();
+  EXPECT_NEAR(account.unshot[0], unshot_before - 2, 1e-6);
+  EXPECT_EQ(account.debts, 2);
+  expect_rgb(account.overdelivered, {2.3, 0, 0.6}, "overdelivered");
+  expect_rgb(account.owed, {1.3, 0, 0}, "owed");
 }
 
 // One transfer from an emitter whose unshot radiosity varies linearly across it, into the

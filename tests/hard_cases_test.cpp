@@ -43,18 +43,15 @@ TEST_P(HardCase, StaysFiniteBoundedAndBalanced) {
       // B <= E_max / (1 - rho_max) anywhere in a closed scene.
       EXPECT_LE(s.radiosity[c], brightest / (1 - rho_max) * 1.01) << spec << ": " << s.name;
     }
+  // Nothing gained (to 1e-4), and a closed scene loses at most half a per cent. Before the
+  // conservation account (Solver::SettleShot) the tiny emitters gained 0.53 % at order 1
+  // and the furnished box 0.13 % at order 3: each partly blocked or coarse link carries its
+  // estimate's error, and over thousands of shots they add up either way.
+  testing::ExpectNoEnergyGained(r.energy, spec + " order " + std::to_string(order));
   for (int c = 0; c < 3; ++c) {
     const double balance = (r.energy.absorbed[c] + r.energy.unshot[c]) / r.energy.emitted[c] - 1;
-    // Within half a per cent both ways; an open scene can only lose. Not to 1e-4: with
-    // occluders every partly blocked link carries its visibility estimate's noise. One
-    // measured exception, an open problem: the tiny emitters gain 0.53 % at order 1. (The
-    // bright furnished box gained 0.41-0.65 % while visibility draws were frozen, each link's
-    // few-ray error repeated at every bounce; with fresh draws, the default, it is within.)
-    const bool open_problem = spec.rfind("tiny-emitters", 0) == 0 && order == 1;
-    const double limit = open_problem ? 0.0075 : 0.005;
-    EXPECT_LE(balance, limit) << spec << " order " << order << " channel " << c;
     if (GetParam().closed) {
-      EXPECT_GE(balance, -limit) << spec << " order " << order << " channel " << c;
+      EXPECT_GE(balance, -0.005) << spec << " order " << order << " channel " << c;
     }
   }
 }

@@ -348,9 +348,7 @@ TEST(MgfRepair, FurnishedFloorWithHolesAndBentFacesLoadsAndSolves) {
     return t;
   };
   EXPECT_NEAR(total(got), total(want), 0.02 * total(want));
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_LE(got.energy.absorbed[c] + got.energy.unshot[c], got.energy.emitted[c] * (1 + 1e-3));
-  }
+  testing::ExpectNoEnergyGained(got.energy);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "solver/shooting.h"
 #include "solver/solver.h"
 #include "solver/visibility.h"
+#include "tests/test_scenes.h"
 
 namespace hrad {
 namespace {
@@ -465,6 +466,7 @@ TEST_P(SmallOffice, SolvingLosesNoEnergy) {
     EXPECT_NEAR(e.absorbed[c] + e.unshot[c], e.emitted[c], 0.01 * e.emitted[c])
         << "channel " << c << ": absorbed " << e.absorbed[c] << " unshot " << e.unshot[c];
   }
+  testing::ExpectNoEnergyGained(e);
 }
 
 const char* kCoarse = ",tile=100,floor_tile=100,panel=100";
@@ -513,6 +515,7 @@ TEST(OfficeScenes, FurnishedSolveLosesNoEnergyAndCullingChangesNothing) {
   const EnergyAccount e = culled.Energy();
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(e.absorbed[c] + e.unshot[c], e.emitted[c], 0.01 * e.emitted[c]) << c;
+  testing::ExpectNoEnergyGained(e);
   options.cull = false;
   Solver full(s, options);
   RunShooting(full);

@@ -219,6 +219,7 @@ TEST(Stability, ThinTouchingFurnitureConservesEnergy) {
     EXPECT_NEAR(r.energy.absorbed[c] + r.energy.unshot[c], r.energy.emitted[c],
                 0.01 * r.energy.emitted[c])
         << "channel " << c;
+  testing::ExpectNoEnergyGained(r.energy);
   double brightest_light = 0;
   for (const auto& s : r.surfaces)
     if (s.name.find("light") != std::string::npos)
@@ -234,8 +235,7 @@ TEST(Stability, ThinTouchingFurnitureStaysBoundedAtOrder3) {
   o.epsilon = 1e-3;
   o.convergence = 0.99;
   const auto r = testing::Solve(MakeBuiltinScene("office-room"), o);
-  for (int c = 0; c < 3; ++c)  // the door is open: some light leaves
-    EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], 1.005 * r.energy.emitted[c]);
+  testing::ExpectNoEnergyGained(r.energy, "the door is open: some light leaves");
   for (const auto& s : r.surfaces)
     for (int c = 0; c < 3; ++c) {
       EXPECT_GE(s.radiosity[c], 0) << s.name;

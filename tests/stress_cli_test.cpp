@@ -15,6 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::Hrad;
 
 fs::path Dir() {
@@ -59,16 +60,27 @@ TEST(StressCommand, AHangIsCaughtByTheWatchdog) {
   EXPECT_THAT(r.output, HasSubstr("FAILED (hang): no result after 1 s"));
 }
 
-TEST(StressCommand, EnergyCreatedBeyondTheSequentialSolveFails) {
-  // The parallel "solve" writes a result whose absorbed light exceeds what was emitted.
-  const std::string out = (Dir() / "bad.json").string();
-  const std::string script =
-      "for a; do [ \"$prev\" = --json ] && out=\"$a\"; prev=\"$a\"; done; "
-      "printf '{\"stats\": {\"convergence\": 1, \"elements\": 1}, \"energy\": {\"emitted\": "
-      "[1, 1, 1], \"absorbed\": [1.5, 1, 1], \"unshot\": [0, 0, 0]}, \"surfaces\": []}' > \"$out\"";
-  const auto r = Hrad("stress 1 --hrad " + FakeHrad(script));
+// The parallel "solve" writes a result whose absorbed light exceeds what was emitted: more
+// than 1e-4 is a failure whatever the sequential solve does (no reordering excuses it);
+// within 1e-4 it is not an energy gain.
+TEST(StressCommand, AnyEnergyCreatedFails) {
+  const auto fake = [](const char* absorbed) {
+    return FakeHrad(std::string("for a; do [ \"$prev\" = --json ] && out=\"$a\"; prev=\"$a\"; done; "
+                                "printf '{\"stats\": {\"convergence\": 1, \"elements\": 1}, "
+                                "\"energy\": {\"emitted\": [1, 1, 1], \"absorbed\": [") +
+                    absorbed + ", 1, 1], \"unshot\": [0, 0, 0]}, \"surfaces\": []}' > \"$out\"");
+  };
+  const auto r = Hrad("stress 1 --hrad " + fake("1.5"));
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("FAILED (energy_gained): created 50 % of the emitted energy"));
+  EXPECT_THAT(r.output, Not(HasSubstr("order-dependent, not a failure")));
+  const auto slight = Hrad("stress 1 --hrad " + fake("1.0002"));
+  EXPECT_EQ(slight.status, 3) << slight.output;
+  EXPECT_THAT(slight.output, HasSubstr("FAILED (energy_gained)"));
+  // (It may still disagree with the real sequential solve: the fake has no surfaces.)
+  const auto within = Hrad("stress 1 --hrad " + fake("1.00005"));
+  EXPECT_THAT(within.output, Not(HasSubstr("energy_gained"))) << within.output;
+  EXPECT_THAT(within.output, HasSubstr("0 energy gains")) << within.output;
 }
 
 TEST(StressCommand, BadUsage) {

@@ -84,7 +84,7 @@ TEST(TaskBatches, FewerVisitsForTheSameWork) {
     const nlohmann::json& e = (*run)["energy"];
     for (int c = 0; c < 3; ++c) {
       const double emitted = e["emitted"][c], absorbed = e["absorbed"][c], unshot = e["unshot"][c];
-      EXPECT_LE((absorbed + unshot - emitted) / emitted, 1e-3) << e.dump();
+      EXPECT_LE((absorbed + unshot - emitted) / emitted, 1e-4) << e.dump();
     }
   }
 }

@@ -108,17 +108,24 @@ inline Solved Solve(Scene scene, const SolveOptions& options) {
   return out;
 }
 
+// No solve creates energy, in any channel: absorbed + unshot <= emitted (1 + 1e-4) (the
+// core's conservation account, Solver::SettleShot, keeps it at or below emitted).
+inline void ExpectNoEnergyGained(const EnergyAccount& e, const std::string& what = "") {
+  for (int c = 0; c < 3; ++c)
+    EXPECT_LE(e.absorbed[c] + e.unshot[c], e.emitted[c] * (1 + 1e-4))
+        << what << " channel " << c << ": absorbed " << e.absorbed[c] << " unshot " << e.unshot[c]
+        << " emitted " << e.emitted[c];
+}
+
 // Solves coarsely (epsilon 0.05, convergence 0.9): it must converge and, the scene being
-// closed or open, create no energy (within 1e-3).
+// closed or open, create no energy.
 inline void ExpectSolvesWithoutGain(const Scene& scene) {
   SolveOptions o;
   o.epsilon = 0.05;
   o.convergence = 0.9;
   const Solved r = Solve(scene, o);
   EXPECT_GE(r.stats.convergence, 0.9);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_LE(r.energy.absorbed[c] + r.energy.unshot[c], r.energy.emitted[c] * (1 + 1e-3));
-  }
+  ExpectNoEnergyGained(r.energy, scene.name);
 }
 
 inline double RelativeError(double got, double want) {

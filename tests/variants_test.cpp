@@ -197,10 +197,7 @@ SolveOptions OptionsFor(const std::string& name) {
 }
 
 // The office's door is open: what is absorbed and left unshot can only fall short of emitted.
-void ExpectNoEnergyGained(const Outcome& got) {
-  for (int ch = 0; ch < 3; ++ch)
-    EXPECT_LE(got.energy.absorbed[ch] + got.energy.unshot[ch], 1.005 * got.energy.emitted[ch]);
-}
+void ExpectNoEnergyGained(const Outcome& got) { testing::ExpectNoEnergyGained(got.energy); }
 
 // The refined furnished office is checked surface by surface where the light is: every
 // surface carrying at least 1 % of the room's power (area times radiosity) agrees within 2 %,
@@ -404,6 +401,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
         EXPECT_NEAR(got.surfaces[i].radiosity[ch], want, Agreement() * want)
             << scene_name << " " << ref.surfaces[i].name << " channel " << ch;
       }
+    testing::ExpectNoEnergyGained(got.energy, scene_name);
     if (scene_name == "box") {  // closed: absorbed + unshot = emitted
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(got.energy.absorbed[ch] + got.energy.unshot[ch], got.energy.emitted[ch],

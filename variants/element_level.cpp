@@ -71,8 +71,11 @@ class ElementLevel final : public Variant {
     std::vector<std::unique_ptr<SplitTransfer>> splits;  // under pool_lock
     std::barrier<> phase(n);
 
+    // What the shot delivered, from every worker (for Solver::SettleShot).
+    std::atomic<double> delivered[kChannels] = {0, 0, 0};
     auto finish = [&](Worker& w, int receiver, const Rgb& incident, int64_t pairs) {
       core.RecordIncident(receiver, incident);
+      for (int c = 0; c < kChannels; ++c) delivered[c].fetch_add(incident[c], std::memory_order_relaxed);
       core.PushPull(receiver, core.root(receiver));
       state.list().Update(receiver, core.UnshotPower(receiver, core.root(receiver)), w.id);
       last_pairs[receiver] = pairs;  // this shot's receivers are distinct
@@ -80,7 +83,11 @@ class ElementLevel final : public Variant {
     // Worker 0, between shots: finish the last one, choose the next, make its culling rays.
     auto advance = [&](Worker& w) {
       if (emitter >= 0) {
+        const Rgb shot_power = core.UnshotPowerRgb(emitter, core.root(emitter));
+        Rgb sent;
+        for (int c = 0; c < kChannels; ++c) sent[c] = delivered[c].exchange(0, std::memory_order_relaxed);
         core.ClearUnshot(emitter, core.root(emitter));
+        core.Owe(emitter, core.SettleShot(shot_power, sent));
         state.list().Update(emitter, 0, w.id);
         emitter = -1;
       }
@@ -96,6 +103,7 @@ class ElementLevel final : public Variant {
       }
       shot = shots++;
       core.Flush(emitter, core.root(emitter));  // its subtree is read as the emitter
+      core.RepayDebt(emitter, core.root(emitter));
       culling = n > 1 && core.MakeCullingRays(emitter, shot, w.ctx);
       next_block = 0;
       blocks_done = 0;

@@ -102,12 +102,12 @@ class EmitterLevel final : public Variant {
       state.FinishEmitter(e, w);
       return;
     }
-    const double detached = state.DetachCopy(e, w);
+    SharedState::Detached detached = state.DetachCopy(e, w);
     copy = w.copy->root();
     while (!deferred.empty()) {
       std::vector<int> again;
       for (int r : deferred)
-        if (!state.Receive(e, copy, r, w)) again.push_back(r);
+        if (!state.Receive(e, copy, r, w, &detached.delivered)) again.push_back(r);
       if (!again.empty()) {  // waiting for another worker's emitter: idle
         const uint64_t t0 = ReadCycles();
         std::this_thread::yield();
@@ -115,7 +115,7 @@ class EmitterLevel final : public Variant {
       }
       deferred.swap(again);
     }
-    state.EndDetached(detached);
+    state.EndDetached(e, detached);
   }
 };
 

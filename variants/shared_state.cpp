@@ -74,6 +74,7 @@ void SharedState::BeginEmitter(int emitter) {
   Surface& s = surfaces_[emitter];
   std::lock_guard<InstrumentedSpinLock> lock(s.lock);
   core_.Flush(emitter, core_.root(emitter));  // its subtree is read by the copies
+  core_.RepayDebt(emitter, core_.root(emitter));
   s.shooting.store(true, std::memory_order_release);
   if (WorkerCounters* w = CurrentWorkerCounters()) {
     const uint64_t now = ReadCycles();
@@ -81,31 +82,60 @@ void SharedState::BeginEmitter(int emitter) {
   }
 }
 
-void SharedState::FinishEmitter(int emitter, Worker& w) {
+void SharedState::FinishEmitter(int emitter, Worker& w) { Finish(emitter, w, nullptr); }
+
+void SharedState::Finish(int emitter, Worker& w, Detached* detached) {
   Surface& s = surfaces_[emitter];
   if (w.counters) {
     const uint64_t now = ReadCycles();
     w.counters->Trace(TraceKind::kShot, emitter, 0, now, now, 1);
   }
   s.lock.lock();
+  // While it was shooting nothing arrived: its root still holds what it shot.
+  const Rgb shot = core_.UnshotPowerRgb(emitter, core_.root(emitter));
+  Rgb delivered;
+  for (int c = 0; c < kChannels; ++c)
+    delivered[c] = s.delivered[c].exchange(0, std::memory_order_relaxed);
   core_.ClearUnshot(emitter, core_.root(emitter));
+  if (detached != nullptr) {
+    detached->shot = shot;
+    detached->delivered = delivered;
+  } else {
+    core_.Owe(emitter, core_.SettleShot(shot, delivered));
+  }
   s.shooting.store(false, std::memory_order_release);
   ReleaseReceiver(emitter, w);
 }
 
-double SharedState::DetachCopy(int emitter, Worker& w) {
+SharedState::Detached SharedState::DetachCopy(int emitter, Worker& w) {
   w.copy->MakeIndependent(core_.root(emitter), w.ctx, w.copies);
   // Its power leaves its key now but reaches the deferred receivers only later: count it
   // as pending until then, so the run does not stop early.
-  const double power = list_.Key(emitter);
-  AtomicAdd(pending_power_, power);
-  FinishEmitter(emitter, w);
-  return power;
+  Detached d;
+  d.power = list_.Key(emitter);
+  AtomicAdd(pending_power_, d.power);
+  Finish(emitter, w, &d);
+  return d;
 }
 
-void SharedState::EndDetached(double power) { AtomicAdd(pending_power_, -power); }
+void SharedState::EndDetached(int emitter, const Detached& shot) {
+  const Rgb excess = core_.SettleShot(shot.shot, shot.delivered);
+  if (excess[0] > 0 || excess[1] > 0 || excess[2] > 0) {
+    // What it owes is its own, apart from its light: the emitter may be shooting again.
+    std::lock_guard<InstrumentedSpinLock> lock(surfaces_[emitter].lock);
+    core_.Owe(emitter, excess);
+  }
+  AtomicAdd(pending_power_, -shot.power);
+}
 
-bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w) {
+bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w, Rgb* delivered) {
+  auto deliver = [&](const Rgb& incident) {
+    if (delivered != nullptr) {
+      for (int c = 0; c < kChannels; ++c) (*delivered)[c] += incident[c];
+    } else {
+      for (int c = 0; c < kChannels; ++c) AtomicAdd(surfaces_[emitter].delivered[c], incident[c]);
+    }
+  };
   Surface& s = surfaces_[receiver];
   bool use_lure = false;
   if (options_.lures) {
@@ -130,6 +160,7 @@ bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w) {
   if (!use_lure) {
     core_.Transfer(emitter, copy, receiver, core_.root(receiver), w.ctx);
     core_.RecordIncident(receiver, w.ctx.incident);
+    deliver(w.ctx.incident);
     ReleaseReceiver(receiver, w);
     return true;
   }
@@ -140,6 +171,7 @@ bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w) {
   }
   core_.Transfer(emitter, copy, receiver, lure.root, w.ctx);
   lure.incident = w.ctx.incident;
+  deliver(lure.incident);
   ++w.lures.lures;
   if (!s.shooting.load(std::memory_order_acquire) && s.lock.try_lock()) {
     if (!s.shooting.load(std::memory_order_acquire)) {

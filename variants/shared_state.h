@@ -77,20 +77,31 @@ class SharedState {
 
   bool shooting(int patch) const { return surfaces_[patch].shooting.load(std::memory_order_acquire); }
   // The emitter lock: from its selection until its last transfer, a surface does not change.
+  // Takes what it owes from its light first (Solver::RepayDebt).
   void BeginEmitter(int emitter);
-  // After its last transfer: zero its unshot radiosity and let it receive again.
+  // After its last transfer: zero its unshot radiosity, settle the shot's account
+  // (Solver::SettleShot; the emitter owes any excess) and let it receive again.
   void FinishEmitter(int emitter, Worker& w);
+  // A shot whose emitter finished before its last transfers (DetachCopy): its power,
+  // counted as pending until EndDetached, what it shot, and what it has delivered so far
+  // (the caller adds the rest: Receive's `delivered`).
+  struct Detached {
+    double power = 0;
+    Rgb shot{0, 0, 0};
+    Rgb delivered{0, 0, 0};
+  };
   // Makes the worker's copy independent of the original (a deep copy), then finishes the
   // emitter early so others can deliver into it (emitter_level, lures off).
-  // Returns the emitter's power, counted as pending until EndDetached(power).
-  double DetachCopy(int emitter, Worker& w);
-  void EndDetached(double power);
+  Detached DetachCopy(int emitter, Worker& w);
+  // After the detached shot's last transfer: settles its account.
+  void EndDetached(int emitter, const Detached& shot);
 
   // Delivers one transfer from `emitter` (shot from `copy`) into `receiver`: directly under
   // its lock, or into a lure when the receiver is locked, being shot, or likely to be shot
   // next. With lures off this waits for the receiver's lock, and returns false without
-  // transferring if the receiver is being shot (the caller delivers later).
-  bool Receive(int emitter, Element* copy, int receiver, Worker& w);
+  // transferring if the receiver is being shot (the caller delivers later). What arrived
+  // is added to `delivered`, or, if null, to the emitter's current shot (FinishEmitter).
+  bool Receive(int emitter, Element* copy, int receiver, Worker& w, Rgb* delivered = nullptr);
   // The surface the scheduler expects to shoot next (lure heuristic); -1 if none.
   void SetNextHint(int patch) { next_hint_.store(patch, std::memory_order_relaxed); }
 
@@ -105,7 +116,11 @@ class SharedState {
     std::vector<Lure> pending;  // under pending_lock
     std::vector<double> pending_powers;  // LurePower of each, under pending_lock
     std::atomic<int> pending_count{0};
+    std::atomic<double> delivered[kChannels] = {0, 0, 0};  // by its current shot
   };
+  // FinishEmitter's work; settles the shot's account unless `detached` is given, which gets
+  // what it shot and what it delivered so far instead.
+  void Finish(int emitter, Worker& w, Detached* detached);
   // With the receiver's lock held: merge pending lures, push/pull, update its key, unlock;
   // again if lures arrived meanwhile and the lock is free.
   void ReleaseReceiver(int receiver, Worker& w);
