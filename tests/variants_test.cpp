@@ -196,9 +196,6 @@ SolveOptions OptionsFor(const std::string& name) {
   return so;
 }
 
-// The office's door is open: what is absorbed and left unshot can only fall short of emitted.
-void ExpectNoEnergyGained(const Outcome& got) { testing::ExpectNoEnergyGained(got.energy); }
-
 // The refined furnished office is checked surface by surface where the light is: every
 // surface carrying at least 1 % of the room's power (area times radiosity) agrees within 2 %,
 // and the power-weighted mean deviation is under 0.5 %. Not every surface within 1 %: the
@@ -221,7 +218,8 @@ void ExpectOfficeAgrees(const Outcome& got, const Outcome& ref) {
     }
     EXPECT_LE(weighted, 0.005 * total) << "office channel " << ch;
   }
-  ExpectNoEnergyGained(got);
+  // The office's door is open: what is absorbed and left unshot can only fall short of emitted.
+  testing::ExpectNoEnergyGained(got.energy, "office");
 }
 
 const Outcome& Reference(const std::string& scene_name) {
@@ -389,7 +387,7 @@ TEST_P(EveryVariant, MatchesSequentialKeepsEnergyAndFinishes) {
             EXPECT_TRUE(ok) << "office_fixed_mesh " << name << " channel " << ch << ": " << have
                             << " against " << want;
           });
-      ExpectNoEnergyGained(got);
+      testing::ExpectNoEnergyGained(got.energy, "office_fixed_mesh");
       continue;
     }
     // Black channels aside (the Cornell box's coloured walls).
