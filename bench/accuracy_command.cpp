@@ -49,7 +49,10 @@ SolveOptions Options(const AccuracyArgs& a, int order, double epsilon, bool meas
   o.epsilon = epsilon;
   o.convergence = a.convergence;
   o.min_area = a.min_area;
-  if (measured) o.receiver_detail = a.receiver_detail;
+  if (measured) {
+    o.receiver_detail = a.receiver_detail;
+    o.sibling_share = a.sibling_share;
+  }
   if (!ParseVisibilityDraws(a.visibility_draws, &o.fresh_visibility))
     throw std::invalid_argument("--visibility-draws must be frozen or fresh, got '" +
                                 a.visibility_draws + "'");
@@ -255,6 +258,7 @@ int RunAccuracy(const AccuracyArgs& a) {
   j["machine"] = {{"name", MachineName()}, {"topology", TopologyJson()}};
   j["settings"] = {{"convergence", a.convergence}, {"min_area", a.min_area},
                    {"receiver_detail", a.receiver_detail},
+                   {"sibling_share", a.sibling_share},
                    {"visibility_draws", a.visibility_draws},
                    {"repetitions", a.repetitions}, {"samples_per_side", k}};
   j["reference"] = ref.description;

@@ -19,6 +19,7 @@ struct AccuracyArgs {
   double convergence = 0.9999;
   double min_area = 1e-6;
   double receiver_detail = 0;  // SolveOptions::receiver_detail of the measured solves
+  double sibling_share = 0;    // SolveOptions::sibling_share of the measured solves
   std::string visibility_draws = "fresh";  // frozen or fresh: every solve's, the reference's too
   int repetitions = 3;
   int reference_order = 3;

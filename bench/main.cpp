@@ -391,6 +391,12 @@ int RunScenes() {
                         "would misplace more than this share of what it carries (0: off; 0.03 "
                         "keeps a furnace's leaves within 1 % at order 2; README, accuracy)")
       ->capture_default_str();
+  cmd_solve->add_option("--sibling-share", solve.options.sibling_share,
+                        "Take a link onto an already subdivided receiver to its children when it "
+                        "and the links its emitter's split made with it would misplace more than "
+                        "this share of the threshold (0: off; 0.3 makes order 1 converge on an "
+                        "elongated furnace; README, accuracy)")
+      ->capture_default_str();
   cmd_solve->add_option("--visibility-draws", solve.visibility_draws,
                         "A link's jittered visibility rays: fresh (drawn again at each shot of "
                         "an emitter, so few-ray errors average out; README, energy balance) or "
@@ -471,6 +477,9 @@ int RunScenes() {
       ->capture_default_str();
   cmd_accuracy->add_option("--receiver-detail", accuracy.receiver_detail,
                            "The measured solves' --receiver-detail (not the reference's)")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--sibling-share", accuracy.sibling_share,
+                           "The measured solves' --sibling-share (not the reference's)")
       ->capture_default_str();
   cmd_accuracy->add_option("--visibility-draws", accuracy.visibility_draws,
                            "Every solve's visibility draws, the reference's too: frozen or fresh "

@@ -83,6 +83,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"oracle", OracleName(o.oracle)},
                  {"force_all_effects", o.force_all_effects},
                  {"receiver_detail", o.receiver_detail},
+                 {"sibling_share", o.sibling_share},
                  {"visibility_draws", VisibilityDrawsName(o.fresh_visibility)},
                  {"cull", o.cull},
                  {"order_seed", o.order_seed},

@@ -48,7 +48,7 @@ const std::set<std::string> kMatrixKeys = {"scenes",
 const std::set<std::string> kSolveKeys = {"order",       "epsilon",       "min_area",
                                           "convergence", "oracle",        "max_elements",
                                           "max_shots",   "force_effects", "cull",
-                                          "receiver_detail"};
+                                          "receiver_detail", "sibling_share"};
 
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
@@ -262,6 +262,9 @@ class Parser {
       } else if (key == "receiver_detail") {
         if (!value.is_number() || !(value.get<double>() >= 0 && value.get<double>() <= 1))
           Fail(p, "expected a number in [0, 1]");
+      } else if (key == "sibling_share") {
+        if (!value.is_number() || !(value.get<double>() >= 0 && value.get<double>() <= 100))
+          Fail(p, "expected a number in [0, 100]");
       } else if (key == "max_elements" || key == "max_shots") {
         if (!value.is_number_integer() || value < 1) Fail(p, "expected a positive integer");
       } else if (!value.is_boolean()) {  // force_effects, cull

@@ -31,6 +31,16 @@ struct SolveOptions {
   // misplace more than this share of what it carries across the element. 0: off (every link
   // stays where the oracle's absolute threshold leaves it). See Refine in transfer.cpp.
   double receiver_detail = 0;
+  // Sibling links: splitting an emitter element makes several links onto one receiver
+  // element, and what each misplaces across it has the same sign (the receiver's form
+  // factor to each piece varies alike), so they add up where each alone passes the
+  // threshold. A link onto a receiver element that finer links have subdivided goes to its
+  // children when its misplacement times its siblings' number exceeds this share of the
+  // threshold (no new elements, more links). 0: off. 0.3 makes order 1 converge on an
+  // elongated furnace; it is not the default because the quick links it multiplies lose
+  // energy in a lit closed box (README, "Exact answers, hard cases, energy balance").
+  // See Refine in transfer.cpp.
+  double sibling_share = 0;
   // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
   // first. Otherwise each shot takes a surface drawn, from this seed, among those with at
   // least half the largest unshot power: another order a scheduler could have chosen, to

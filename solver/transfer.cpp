@@ -99,7 +99,8 @@ TransferKernel::TransferKernel(const Solver& s, int receiver, TransferContext& c
       tr_(TableFor(gr_.shape, s.options_.order)),
       rho_(s.reflectance_[receiver]),
       kernel_oracle_(s.options_.oracle == OracleKind::kKernel),
-      threshold_(s.threshold_) {}
+      threshold_(s.threshold_),
+      sibling_share_(s.options_.sibling_share) {}
 
 void TransferKernel::EnsureChildren(Element* e, const PatchGeometry& g,
                                     const ElementLayout& l) const {
@@ -123,7 +124,7 @@ void TransferKernel::EnsureEmitterChildren(Element* e, const PatchGeometry& g,
   }
 }
 
-bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
+bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings) {
   const PatchGeometry& ge = s_.geometry_[emitter];
   ++ctx_.counters.element_pairs;
   PairSamples ps(gr_, r, ge, e);
@@ -200,7 +201,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
           std::min(1.0, h_r / d) * std::min(1.0, h_e / d) / (std::numbers::pi * d * d);
       if (ps.delta * ps.fr.area * ps.fe.area * g_bound <= kQuickShare * threshold_) return false;
     }
-    return Split(emitter, ps, can_r, can_e, Variation{1, 1}, 0);
+    return Split(emitter, ps, can_r, can_e, Variation{1, 1}, 0, siblings);
   }
 
   // The oracle on the unoccluded transport first: a pair it refines anyway needs no rays
@@ -217,10 +218,22 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
   // order 1, epsilon 1e-3). Each such link misplaces less than the threshold, but one sign
   // adds up over every shot. Taken to r's children when it would misplace more than a share
   // of what it carries: no new elements, more links.
-  if (s_.options_.receiver_detail > 0 && !r->IsLeaf()) {
-    const Variation vr = OracleVariation(ps, false);
-    if (scale * vr.receiver > s_.options_.receiver_detail * whole_transport)
-      return Split(emitter, ps, can_r, can_e, vr, err_emitter, Side::kReceiver);
+  // Sibling links (SolveOptions::sibling_share): splitting the emitter makes `siblings`
+  // links onto r, each misplacing about as much across r, with one sign. Each alone may pass
+  // the threshold while together they do not: on an elongated furnace at order 1 the links
+  // from the adjacent walls, split down to pieces an eighth of a wall, stayed on whole end
+  // faces and spread a quarter of their light evenly (the faces' edges 20 % too bright,
+  // their centres 9 % too dark, at every epsilon). Taken to r's children: no new elements.
+  Variation vu;  // the unoccluded variation, once computed
+  bool have_vu = false;
+  if ((sibling_share_ > 0 || s_.options_.receiver_detail > 0) && !r->IsLeaf()) {
+    vu = OracleVariation(ps, false);
+    have_vu = true;
+    if (scale * vu.receiver * siblings > sibling_share_ * threshold_ && sibling_share_ > 0)
+      return Split(emitter, ps, can_r, can_e, vu, err_emitter, siblings, Side::kReceiver);
+    if (scale * vu.receiver > s_.options_.receiver_detail * whole_transport &&
+        s_.options_.receiver_detail > 0)
+      return Split(emitter, ps, can_r, can_e, vu, err_emitter, siblings, Side::kReceiver);
   }
   // A link whose whole transport is a small share of the threshold needs no closer look: no
   // oracle, and for visibility the clear share of a few jittered rays (an unbiased
@@ -254,10 +267,10 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
   // reflectance they add up to a gain of energy (+17 % in a closed box of reflectance 0.9 at
   // order 1). Shooting from the children instead costs no new elements, only links.
   if (expandable && err_emitter > kDetailShare * whole_transport)
-    return Split(emitter, ps, can_r, can_e, Variation{}, err_emitter, Side::kEmitter);
-  const Variation vu = OracleVariation(ps, false);
+    return Split(emitter, ps, can_r, can_e, Variation{}, err_emitter, siblings, Side::kEmitter);
+  if (!have_vu) vu = OracleVariation(ps, false);
   if (scale * vu.Total() + err_emitter > threshold_ && can_refine)
-    return Split(emitter, ps, can_r, can_e, vu, err_emitter);
+    return Split(emitter, ps, can_r, can_e, vu, err_emitter, siblings);
 
   ClassifyVisibility(emitter, ps);
   // The share of the whole unoccluded transport (the largest kernel value, or form factor
@@ -271,7 +284,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
     const double stake = MissBound(ps.first_look) * whole;
     const Variation vv{std::max(vu.receiver, stake), std::max(vu.emitter, stake)};
     if (scale * vv.Total() + err_emitter > threshold_ && can_refine)
-      return Split(emitter, ps, can_r, can_e, vv, err_emitter);
+      return Split(emitter, ps, can_r, can_e, vv, err_emitter, siblings);
     // Gathered with fresh rays, not the first look's: a link kept because its rays were all
     // clear would keep every shadow they missed (and one kept as hidden every gap), a bias
     // of one sign that adds up over the many links along a shadow's edge.
@@ -292,7 +305,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
     if (expandable) {
       const double err_visible = EmitterDetail(ps, /*with_visibility=*/true);
       if (err_visible > kDetailShare * whole_transport)
-        return Split(emitter, ps, can_r, can_e, Variation{}, err_visible, Side::kEmitter);
+        return Split(emitter, ps, can_r, can_e, Variation{}, err_visible, siblings, Side::kEmitter);
     }
     // A shadow boundary between the samples: where it runs is unknown, so the whole
     // unoccluded transport is at stake, besides what varies with visibility at the samples.
@@ -300,7 +313,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
     vv.receiver = std::max({vv.receiver, vu.receiver, whole});
     vv.emitter = std::max({vv.emitter, vu.emitter, whole});
     if (scale * vv.Total() + err_emitter > threshold_ && can_refine)
-      return Split(emitter, ps, can_r, can_e, vv, err_emitter);
+      return Split(emitter, ps, can_r, can_e, vv, err_emitter, siblings);
   }
   if (plan_tasks_ != nullptr) {
     plan_tasks_->push_back({r, e});
@@ -311,7 +324,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e) {
 }
 
 bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e, const Variation& v,
-                           double err_emitter, Side side) {
+                           double err_emitter, double siblings, Side side) {
   // Subdivide the side whose variation dominates; the power oracle (equal shares) splits
   // the larger element, as Hanrahan et al. do. The emitter's own detail is resolved by
   // descending into its existing children.
@@ -345,10 +358,11 @@ bool TransferKernel::Split(int emitter, PairSamples& ps, bool can_r, bool can_e,
   bool any = false;
   if (split_receiver) {
     EnsureChildren(r, gr_, lr_);
-    for (int c = 0; c < kChildren; ++c) any |= Refine(emitter, lr_.Child(r, c), e);
+    for (int c = 0; c < kChildren; ++c) any |= Refine(emitter, lr_.Child(r, c), e, siblings);
   } else {
     EnsureEmitterChildren(e, *ps.ge, *ps.le);
-    for (int c = 0; c < kChildren; ++c) any |= Refine(emitter, r, ps.le->Child(e, c));
+    for (int c = 0; c < kChildren; ++c)
+      any |= Refine(emitter, r, ps.le->Child(e, c), siblings * kChildren);
   }
   if (any) r->touched = 1;
   return any;

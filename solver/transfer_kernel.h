@@ -108,8 +108,10 @@ class TransferKernel {
  public:
   TransferKernel(const Solver& s, int receiver, TransferContext& ctx);
 
-  // Surface-to-surface: returns true if r's subtree gathered anything.
-  bool Refine(int emitter, Element* r, Element* e);
+  // Surface-to-surface: returns true if r's subtree gathered anything. `siblings`: how many
+  // links onto r the pair's lineage makes, assuming each emitter split makes four (1 at the
+  // transfer's root, times 4 at each emitter split, kept at receiver splits).
+  bool Refine(int emitter, Element* r, Element* e, double siblings = 1);
   // Plan mode (element-level parallelism): Refine decides but does not recurse or gather;
   // receiver splits go to `expand`, every other pair with work to do to `tasks`.
   void SetPlan(std::vector<Solver::ElementPair>* expand, std::vector<Solver::ElementPair>* tasks) {
@@ -171,7 +173,7 @@ class TransferKernel {
   // largest at any node: what a k-th order basis cannot absorb.
   static double Residual(const RuleTable& t, int count, const double* f, int stride);
   bool Split(int emitter, PairSamples& ps, bool can_r, bool can_e, const Variation& v,
-             double err_emitter, Side side = Side::kChoose);
+             double err_emitter, double siblings, Side side = Side::kChoose);
   // Gathers with the given per-node visibility, or (null) its own estimate.
   // `quick`: the link's whole transport is a small share of the threshold; near-field
   // detail of the polynomials is not worth resolving (the mean over each element is used),
@@ -213,6 +215,7 @@ class TransferKernel {
   const Rgb rho_;
   const bool kernel_oracle_;
   const double threshold_;
+  const double sibling_share_;
   std::vector<Solver::ElementPair>* plan_expand_ = nullptr;
   std::vector<Solver::ElementPair>* plan_tasks_ = nullptr;
 };

@@ -228,6 +228,9 @@ TEST(Cli, BadUsageExitsTwo) {
   const CommandRun detail = Hrad("solve cornell --receiver-detail 1.5");
   EXPECT_EQ(detail.status, 2);
   EXPECT_NE(detail.output.find("receiver-detail must be"), std::string::npos) << detail.output;
+  const CommandRun siblings = Hrad("solve cornell --sibling-share 101");
+  EXPECT_EQ(siblings.status, 2);
+  EXPECT_NE(siblings.output.find("sibling-share must be"), std::string::npos) << siblings.output;
   const CommandRun negative = Hrad("solve cornell --order-seed -1");
   EXPECT_EQ(negative.status, 2);
   EXPECT_NE(negative.output.find("order-seed must be"), std::string::npos) << negative.output;

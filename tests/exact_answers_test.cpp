@@ -225,5 +225,30 @@ TEST(Accuracy, ErrorDecreasesWithEpsilonForEveryOrder) {
   }
 }
 
+// The elongated furnace (1 x 1 x 3, rho 0.8) at order 1: the links from the long walls are
+// split on the emitter side down to pieces an eighth of a wall long while the end face
+// stays whole, and each piece's light is spread evenly over it. Every piece passes the
+// threshold, together they misplace a quarter of what they carry (the edges 20 % too
+// bright, the centre 9 % too dark), so the end faces stayed 1.84 / 1.57 / 1.55 % high at
+// epsilon 1e-3 / 1e-4 / 1e-5 by default. With sibling links (SolveOptions::sibling_share
+// 0.3) they fall: 1.13 / 0.36 / 0.12 %.
+TEST(SiblingLinks, AnElongatedFurnaceAtOrderOneConvergesAsEpsilonFalls) {
+  auto worst = [](double epsilon) {
+    SolveOptions o;
+    o.order = 1;
+    o.epsilon = epsilon;
+    o.convergence = 0.9999;
+    o.sibling_share = 0.3;
+    const auto r = testing::Solve(MakeBuiltinScene("furnace:reflectance=0.8,length=3"), o);
+    double w = 0;
+    for (const auto& s : r.surfaces)
+      for (int c = 0; c < 3; ++c) w = std::max(w, RelativeError(s.radiosity[c], 5.0));
+    return w;
+  };
+  const double coarse = worst(1e-3), fine = worst(1e-4);
+  EXPECT_LT(fine, 0.006);
+  EXPECT_LT(fine, 0.5 * coarse) << "coarse " << coarse << ", fine " << fine;
+}
+
 }  // namespace
 }  // namespace hrad

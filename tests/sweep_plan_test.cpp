@@ -204,6 +204,9 @@ TEST(SweepConfig, ErrorsNameTheJsonPath) {
   EXPECT_NE(ErrorOf("{" + base + R"(, "solve": {"receiver_detail": 2}})")
                 .find("/solve/receiver_detail: expected a number in [0, 1]"),
             std::string::npos);
+  EXPECT_NE(ErrorOf("{" + base + R"(, "solve": {"sibling_share": -0.5}})")
+                .find("/solve/sibling_share: expected a number in [0, 100]"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("{" + base + R"(, "solve": [{}, {"ordr": 1}]})")
                 .find("/solve/1/ordr: unknown solve option"),
             std::string::npos);
