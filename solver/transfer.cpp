@@ -229,10 +229,11 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   if ((sibling_share_ > 0 || s_.options_.receiver_detail > 0) && !r->IsLeaf()) {
     vu = OracleVariation(ps, false);
     have_vu = true;
-    if (scale * vu.receiver * siblings > sibling_share_ * threshold_ && sibling_share_ > 0)
-      return Split(emitter, ps, can_r, can_e, vu, err_emitter, siblings, Side::kReceiver);
-    if (scale * vu.receiver > s_.options_.receiver_detail * whole_transport &&
-        s_.options_.receiver_detail > 0)
+    const bool siblings_misplace =
+        sibling_share_ > 0 && scale * vu.receiver * siblings > sibling_share_ * threshold_;
+    const bool link_misplaces = s_.options_.receiver_detail > 0 &&
+                                scale * vu.receiver > s_.options_.receiver_detail * whole_transport;
+    if (siblings_misplace || link_misplaces)
       return Split(emitter, ps, can_r, can_e, vu, err_emitter, siblings, Side::kReceiver);
   }
   // A link whose whole transport is a small share of the threshold needs no closer look: no
