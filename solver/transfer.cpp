@@ -99,8 +99,7 @@ TransferKernel::TransferKernel(const Solver& s, int receiver, TransferContext& c
       tr_(TableFor(gr_.shape, s.options_.order)),
       rho_(s.reflectance_[receiver]),
       kernel_oracle_(s.options_.oracle == OracleKind::kKernel),
-      threshold_(s.threshold_),
-      sibling_share_(s.options_.sibling_share) {}
+      threshold_(s.threshold_) {}
 
 void TransferKernel::EnsureChildren(Element* e, const PatchGeometry& g,
                                     const ElementLayout& l) const {
@@ -226,11 +225,12 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   // their centres 9 % too dark, at every epsilon). Taken to r's children: no new elements.
   Variation vu;  // the unoccluded variation, once computed
   bool have_vu = false;
-  if ((sibling_share_ > 0 || s_.options_.receiver_detail > 0) && !r->IsLeaf()) {
+  const double sibling_share = s_.options_.sibling_share;
+  if ((sibling_share > 0 || s_.options_.receiver_detail > 0) && !r->IsLeaf()) {
     vu = OracleVariation(ps, false);
     have_vu = true;
     const bool siblings_misplace =
-        sibling_share_ > 0 && scale * vu.receiver * siblings > sibling_share_ * threshold_;
+        sibling_share > 0 && scale * vu.receiver * siblings > sibling_share * threshold_;
     const bool link_misplaces = s_.options_.receiver_detail > 0 &&
                                 scale * vu.receiver > s_.options_.receiver_detail * whole_transport;
     if (siblings_misplace || link_misplaces)

@@ -215,7 +215,6 @@ class TransferKernel {
   const Rgb rho_;
   const bool kernel_oracle_;
   const double threshold_;
-  const double sibling_share_;
   std::vector<Solver::ElementPair>* plan_expand_ = nullptr;
   std::vector<Solver::ElementPair>* plan_tasks_ = nullptr;
 };
