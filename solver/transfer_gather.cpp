@@ -105,6 +105,11 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
   double vis_e[kMaxPoints];
   if (partial && emitter_side) DenseVisibility(emitter, ps, 1, vis_e);
   double proj[kChannels][kMaxBasis] = {};
+  // A quick near link on the receiver's nodes takes, at each, the emitter's light weighted by
+  // the kernel from it (SeenUnshot): not its plain mean, which is low wherever the node sees
+  // the emitter's bright part most, on every such link. By the order, not by whether this
+  // shot's light varies, so the rule is one linear map of the emitter's light.
+  const bool weighted = quick && ps.near && ps.outer_on_receiver && ne > 1;
   if (!ps.near) {
     // Far field: product Gauss rule.
     for (int p = 0; p < P; ++p) {
@@ -126,8 +131,8 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
     NearCell cells[kMaxNearCells];
     double cell_db[kMaxNearCells][kChannels];
     int ncells = 0;
-    if (ne > 1 && ps.emitter_varies) {
-      ncells = MakeNearCells(ge.shape, ps.fe, quick ? 0 : NearCellsPerSide(), cells);
+    if (ne > 1 && ps.emitter_varies && !quick) {
+      ncells = MakeNearCells(ge.shape, ps.fe, NearCellsPerSide(), cells);
       for (int k = 0; k < ncells; ++k) {
         double psi[kMaxBasis];
         CellBasisMeans(le.basis(), cells[k], psi);
@@ -140,7 +145,10 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
     }
     for (int p = 0; p < P; ++p) {
       double hp[kChannels];
-      if (ncells <= 1) {  // constant dB over e, or its mean (a quick link)
+      if (weighted) {
+        SeenUnshot(ps, &ps.g[p * Q], dbq, hp);
+        for (int c = 0; c < kChannels; ++c) hp[c] *= ps.form[0][p];
+      } else if (ncells <= 1) {  // constant dB over e
         const double* db = ncells == 0 ? dbq[0] : cell_db[0];
         for (int c = 0; c < kChannels; ++c) hp[c] = db[c] * ps.form[0][p];
       } else {
@@ -195,10 +203,32 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
   if (ps.near && !partial && !quick) {
     RefineNearPower(ps, vis, dbq, dbq[0], kNearShare, kMaxNearDepth, proj);
   } else if (ps.near && !partial && ps.large_share) {
-    // On the node rule's side, and as it took it: over the receiver, the emitter's mean.
+    // On the node rule's side, the emitter's mean. What varies about it (its light less the
+    // mean) is integrated over the emitter's own nodes, where the power is exact for its
+    // polynomial: a receiver node next to the contact would weigh the emitter's few nodes by
+    // a kernel that peaks between them (SeenUnshot alone: at epsilon 1 the closed box
+    // 1 x 1 x 3 of reflectance 0.95 lost 2.1 % at order 3; the mean alone 0.54 %; this 0.000 %).
+    // Split by the mean and the rest rather than by whether this shot's light varies, the
+    // rule stays one linear map of the emitter's light, so a fixed mesh converges to one
+    // answer in any shooting order (switching by it put office-room's surfaces 1.3 % apart).
     double mean[kChannels];
     for (int c = 0; c < kChannels; ++c) mean[c] = te.psi[0][0] * ps.ue[c * ne] * inv_sqrt_ae;
     RefineNearPower(ps, vis, dbq, mean, kQuickNearShare, kQuickNearDepth, proj);
+    if (weighted) {
+      PairSamples rest = ps;
+      rest.outer_on_receiver = false;
+      float ue_rest[kChannels * kMaxBasis];
+      std::copy(ps.ue, ps.ue + kChannels * ne, ue_rest);
+      double db_rest[kMaxPoints][kChannels];
+      for (int c = 0; c < kChannels; ++c) {
+        ue_rest[c * ne] = 0;
+        for (int q = 0; q < Q; ++q) db_rest[q][c] = dbq[q][c] - mean[c];
+      }
+      rest.ue = ue_rest;
+      double proj_rest[kChannels][kMaxBasis] = {};
+      RefineNearPower(rest, vis, db_rest, nullptr, kQuickNearShare, kQuickNearDepth, proj_rest);
+      for (int c = 0; c < kChannels; ++c) proj[c][0] += proj_rest[c][0];
+    }
   }
   float* gather = lr_.Gather(ps.r);
   for (int c = 0; c < kChannels; ++c) {
@@ -212,6 +242,25 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
 }  // namespace hrad
 
 namespace hrad {
+
+void TransferKernel::SeenUnshot(const PairSamples& ps, const double* g,
+                                const double (*dbq)[kChannels], double* db) const {
+  const RuleTable& te = *ps.te;
+  double sw = 0, sum[kChannels] = {0, 0, 0};
+  for (int q = 0; q < ps.Q; ++q) {
+    const double w = te.points[q].w * g[q];
+    sw += w;
+    for (int c = 0; c < kChannels; ++c) sum[c] += w * dbq[q][c];
+  }
+  if (sw > 0) {
+    for (int c = 0; c < kChannels; ++c) db[c] = sum[c] / sw;
+    return;
+  }
+  // No node of the emitter is seen from here: its mean.
+  const int ne = ps.le->count();
+  const double inv_sqrt_ae = 1.0 / std::sqrt(ps.fe.area);
+  for (int c = 0; c < kChannels; ++c) db[c] = te.psi[0][0] * ps.ue[c * ne] * inv_sqrt_ae;
+}
 
 void TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis,
                                      const double (*dbq)[kChannels], const double* db_const,

@@ -180,11 +180,17 @@ class TransferKernel {
   // but the power of one that takes a large share of its emitter's light still is, to a
   // looser tolerance (PairSamples::large_share).
   void Gather(int emitter, PairSamples& ps, const double* given_vis = nullptr, bool quick = false);
+  // The emitter's unshot radiosity as a receiver point sees it, for a quick near link: its
+  // values at the emitter's nodes (dbq) weighted by the rule's weights times the kernel from
+  // the point to each node (g), so bounded by them and exact for a constant emitter. Where no
+  // node is seen, the emitter's mean.
+  void SeenUnshot(const PairSamples& ps, const double* g, const double (*dbq)[kChannels],
+                  double* db) const;
   // The power moment of a near link (proj[c][0]) by adaptive quadrature of the outer
   // integral, replacing the node rule's; where visibility is uniform over the pair.
   // On the side the node rule took (outer_on_receiver); over the receiver, the emitter's
-  // light is taken as db_const. `share`: the adaptive rule's relative tolerance;
-  // `max_depth`: its deepest level.
+  // light is taken as db_const (unused on the emitter's side). `share`: the adaptive rule's
+  // relative tolerance; `max_depth`: its deepest level.
   void RefineNearPower(const PairSamples& ps, const double* vis, const double (*dbq)[kChannels],
                        const double* db_const, double share, int max_depth,
                        double (*proj)[kMaxBasis]) const;

@@ -76,7 +76,12 @@ INSTANTIATE_TEST_SUITE_P(
 // high reflectance it adds up. Before: the elongated box gained 3.4-4.3 % at reflectance
 // 0.95 and order 2 (by shooting order), 23 % at 0.99 and order 1, 5-6 % at 0.99 and order 3.
 // Now a quick link taking a large share of its emitter's light is integrated adaptively.
-TEST(ClosedScenes, CoarsestToleranceGainsNoEnergyInAnyShootingOrder) {
+// At epsilon 1 every link is quick. Nothing gained, and nothing lost either (1e-4). When a
+// quick link took its emitter's mean, order 3 lost 0.2-4.0 % of the emitted power in 8 of
+// these 9 cases: the walls' light varies most next to the edges they share, where the links
+// take a large share of it. Now what varies about it is integrated over the emitter's own
+// nodes (Gather).
+TEST(ClosedScenes, CoarsestToleranceBalancesInAnyShootingOrder) {
   for (const char* spec : {"furnace:reflectance=0.95,length=3", "furnace:reflectance=0.99,length=3",
                            "furnace:reflectance=0.99"})
     for (int order = 1; order <= 3; ++order)
@@ -87,8 +92,10 @@ TEST(ClosedScenes, CoarsestToleranceGainsNoEnergyInAnyShootingOrder) {
         o.convergence = 0.99999;
         o.order_seed = seed;
         const auto r = testing::Solve(MakeBuiltinScene(spec), o);
-        testing::ExpectNoEnergyGained(r.energy, std::string(spec) + " order " + std::to_string(order) +
-                                                    " seed " + std::to_string(seed));
+        const std::string what =
+            std::string(spec) + " order " + std::to_string(order) + " seed " + std::to_string(seed);
+        testing::ExpectNoEnergyGained(r.energy, what);
+        EXPECT_GE(Loss(r.energy), -1e-4) << what;
       }
 }
 
@@ -282,6 +289,83 @@ TEST(NearField, LinearEmitterNextToASharedEdgeDeliversItsPower) {
           << "order " << order << (toward ? ", bright at the edge" : ", dark at the edge")
           << ": " << ctx.incident[0] << " want " << want;
     }
+}
+
+// A quick near link (no oracle: its whole transport is below a tenth of the threshold) from
+// a large emitter whose light varies linearly up it, onto a small receiver at its foot, 0.1,
+// 0.3 or 0.6 in front of it. Before, the link took the emitter's mean, whatever the receiver
+// saw most of: +97 / +26 / -2.0 % when the emitter is dark at the bottom, -33 / -17 / +2.1 %
+// when bright there (orders 2 and 3), the same sign on every link alike. Now each receiver
+// node weighs the emitter's nodes by the kernel from it: order 2 -25 / -4.0 / +0.7 % and
+// +8.7 / +2.6 / -0.7 %, order 3 +8.8 / +1.4 / +0.03 % and -3.0 / -0.9 / -0.03 %. Closer
+// than the nodes' spacing (a third of the emitter) the kernel peaks between them.
+TEST(QuickLinks, AVaryingEmitterDeliversWhatTheReceiverSeesOfIt) {
+  for (int order = 2; order <= 3; ++order)
+    for (int bright_low : {0, 1})
+      for (const auto& [y0, tolerance] : {std::pair{0.1, 0.3}, std::pair{0.3, 0.05}, std::pair{0.6, 0.01}}) {
+        SceneBuilder sb("quick");
+        sb.AddMaterial("lamp", {0, 0, 0}, {1, 1, 1});
+        sb.AddMaterial("grey", {0.5, 0.5, 0.5}, {0, 0, 0});
+        // The emitter stands in y = 0 facing +y, s running up it; the receiver lies at its foot.
+        sb.AddSurface("emitter", "lamp", {{0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}});
+        sb.AddSurface("receiver", "grey", testing::RectZ(0.45, 0.55, y0, y0 + 0.1, 0, true));
+        SolveOptions o;
+        o.order = order;
+        o.epsilon = 1;  // every link quick
+        Solver s(std::move(sb).Build(), o);
+        TransferContext ctx;
+        ctx.allocator = &s.allocator();
+        s.Initialize(ctx);
+        const int e = 0, r = 1;
+        const ElementLayout& l = s.layout(e);
+        const PatchGeometry& g = s.geometry(e);
+        const int n = l.count();
+        auto profile = [bright_low](double x) { return bright_low ? 2 * (1 - x) : 2 * x; };
+        std::vector<QuadPoint> rule = GaussSquareRule(5);
+        float* u = l.Unshot(s.root(e));
+        for (int c = 0; c < 3; ++c)
+          for (int j = 0; j < n; ++j) {
+            double v = 0;
+            for (const QuadPoint& q : rule) {
+              double psi[kMaxBasis];
+              l.basis().Evaluate(q.s, q.t, psi);
+              v += q.w * psi[j] * profile(q.s);
+            }
+            u[c * n + j] = static_cast<float>(v * std::sqrt(g.area));
+          }
+        s.root(e)->unshot_energy = static_cast<float>(SquaredNorm(u, 3 * n));
+        s.Transfer(e, s.root(e), r, s.root(r), ctx);
+        ASSERT_EQ(ctx.counters.quick_links, 1) << "order " << order;
+        const PatchGeometry& gr = s.geometry(r);
+        const ConvexPolygon receiver{
+            {gr.origin, gr.origin + gr.edge_u, gr.origin + gr.edge_u + gr.edge_v, gr.origin + gr.edge_v}};
+        double want = 0;
+        for (int a = 0; a < 8; ++a)
+          for (int b = 0; b < 8; ++b)
+            for (const QuadPoint& q : rule) {
+              const double ss = (a + q.s) / 8, tt = (b + q.t) / 8;
+              want += q.w / 64 * g.area * profile(ss) *
+                      VisibleFormFactor(g.Point(ss, tt), g.normal, receiver, {});
+            }
+        EXPECT_LT(testing::RelativeError(ctx.incident[0], want), tolerance)
+            << "order " << order << (bright_low ? ", bright at the bottom" : ", dark there")
+            << ", receiver from y = " << y0 << ": " << ctx.incident[0] << " want " << want;
+      }
+}
+
+// Thousands of tiny emitters tile the ceiling; every link from a wall to a tile is quick.
+// The walls are brightest at the top, next to the tiles that see them most: taking each
+// wall's mean, order 2 lost 0.31 % (n = 24) and order 3 0.61 % (n = 32) at convergence
+// 0.99 (n = 64, order 2: 1.78 %). Now within 0.03 %.
+TEST(QuickLinks, ManyTinyEmittersLoseNoEnergyAtHigherOrders) {
+  for (const auto& [spec, order] : {std::pair{"tiny-emitters:n=24", 2}, std::pair{"tiny-emitters:n=32", 3}}) {
+    SolveOptions o;
+    o.order = order;
+    o.convergence = 0.99;
+    const auto r = testing::Solve(MakeBuiltinScene(spec), o);
+    testing::ExpectNoEnergyGained(r.energy, std::string(spec) + " order " + std::to_string(order));
+    EXPECT_GE(Loss(r.energy), -1e-3) << spec << " order " << order;
+  }
 }
 
 }  // namespace
