@@ -241,6 +241,53 @@ TEST(Conservation, ADebtIsOwedOnlyPastWhatWasEmittedAndRepaidFromTheNextShot) {
   expect_rgb(account.owed, {1.3, 0, 0}, "owed");
 }
 
+// One transfer of patch e's unshot radiosity onto patch r, after setting it (every channel)
+// to profile(s) over e's root, projected onto the basis (exact for a linear profile).
+// Returns the transfer's context: what arrived, how many links were quick.
+template <typename Profile>
+TransferContext TransferProfile(Solver& solver, int e, int r, Profile profile) {
+  TransferContext ctx;
+  ctx.allocator = &solver.allocator();
+  solver.Initialize(ctx);
+  const ElementLayout& l = solver.layout(e);
+  const int n = l.count();
+  const std::vector<QuadPoint> rule = GaussSquareRule(5);
+  float* u = l.Unshot(solver.root(e));
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j < n; ++j) {
+      double v = 0;
+      for (const QuadPoint& q : rule) {
+        double psi[kMaxBasis];
+        l.basis().Evaluate(q.s, q.t, psi);
+        v += q.w * psi[j] * profile(q.s);
+      }
+      u[c * n + j] = static_cast<float>(v * std::sqrt(solver.geometry(e).area));
+    }
+  solver.root(e)->unshot_energy = static_cast<float>(SquaredNorm(u, 3 * n));
+  solver.Transfer(e, solver.root(e), r, solver.root(r), ctx);
+  return ctx;
+}
+
+// The power patch e's profile sends onto patch r: the integral over e of profile(s) times
+// the exact form factor from the point to r, 8 x 8 cells of 5 x 5 Gauss points.
+template <typename Profile>
+double DeliveredPower(const Solver& solver, int e, int r, Profile profile) {
+  const PatchGeometry& g = solver.geometry(e);
+  const PatchGeometry& gr = solver.geometry(r);
+  const ConvexPolygon receiver{
+      {gr.origin, gr.origin + gr.edge_u, gr.origin + gr.edge_u + gr.edge_v, gr.origin + gr.edge_v}};
+  const std::vector<QuadPoint> rule = GaussSquareRule(5);
+  double want = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int b = 0; b < 8; ++b)
+      for (const QuadPoint& q : rule) {
+        const double ss = (a + q.s) / 8, tt = (b + q.t) / 8;
+        want += q.w / 64 * g.area * profile(ss) *
+                VisibleFormFactor(g.Point(ss, tt), g.normal, receiver, {});
+      }
+  return want;
+}
+
 // One transfer from an emitter whose unshot radiosity varies linearly across it, into the
 // plate it meets at right angles. Before, the near field weighed each cell of the emitter
 // by its mean: +5.6 % when the emitter is dark at the shared edge, -2.9 % when bright.
@@ -250,41 +297,11 @@ TEST(NearField, LinearEmitterNextToASharedEdgeDeliversItsPower) {
       SolveOptions o;
       o.order = order;
       Solver s(testing::PerpendicularPlates(1, 1, 1), o);
-      TransferContext ctx;
-      ctx.allocator = &s.allocator();
-      s.Initialize(ctx);
       const int e = 0, r = 1;
-      const ElementLayout& l = s.layout(e);
-      const PatchGeometry& g = s.geometry(e);
-      const int n = l.count();
       // dB(s, t) = 2 s or 2 (1 - s), s away from the shared edge: exact in the basis.
       auto profile = [toward](double x) { return toward ? 2 * (1 - x) : 2 * x; };
-      std::vector<QuadPoint> rule = GaussSquareRule(5);
-      float* u = l.Unshot(s.root(e));
-      for (int c = 0; c < 3; ++c)
-        for (int j = 0; j < n; ++j) {
-          double v = 0;
-          for (const QuadPoint& q : rule) {
-            double psi[kMaxBasis];
-            l.basis().Evaluate(q.s, q.t, psi);
-            v += q.w * psi[j] * profile(q.s);
-          }
-          u[c * n + j] = static_cast<float>(v * std::sqrt(g.area));
-        }
-      s.root(e)->unshot_energy = static_cast<float>(SquaredNorm(u, 3 * n));
-      s.Transfer(e, s.root(e), r, s.root(r), ctx);
-      // Reference: integral over the emitter of dB(y) F(y -> receiver), 8 x 8 cells of 5 x 5.
-      const PatchGeometry& gr = s.geometry(r);
-      const ConvexPolygon receiver{
-          {gr.origin, gr.origin + gr.edge_u, gr.origin + gr.edge_u + gr.edge_v, gr.origin + gr.edge_v}};
-      double want = 0;
-      for (int a = 0; a < 8; ++a)
-        for (int b = 0; b < 8; ++b)
-          for (const QuadPoint& q : rule) {
-            const double ss = (a + q.s) / 8, tt = (b + q.t) / 8;
-            want += q.w / 64 * g.area * profile(ss) *
-                    VisibleFormFactor(g.Point(ss, tt), g.normal, receiver, {});
-          }
+      const TransferContext ctx = TransferProfile(s, e, r, profile);
+      const double want = DeliveredPower(s, e, r, profile);
       EXPECT_LT(testing::RelativeError(ctx.incident[0], want), 0.001)
           << "order " << order << (toward ? ", bright at the edge" : ", dark at the edge")
           << ": " << ctx.incident[0] << " want " << want;
@@ -313,40 +330,11 @@ TEST(QuickLinks, AVaryingEmitterDeliversWhatTheReceiverSeesOfIt) {
         o.order = order;
         o.epsilon = 1;  // every link quick
         Solver s(std::move(sb).Build(), o);
-        TransferContext ctx;
-        ctx.allocator = &s.allocator();
-        s.Initialize(ctx);
         const int e = 0, r = 1;
-        const ElementLayout& l = s.layout(e);
-        const PatchGeometry& g = s.geometry(e);
-        const int n = l.count();
         auto profile = [bright_low](double x) { return bright_low ? 2 * (1 - x) : 2 * x; };
-        std::vector<QuadPoint> rule = GaussSquareRule(5);
-        float* u = l.Unshot(s.root(e));
-        for (int c = 0; c < 3; ++c)
-          for (int j = 0; j < n; ++j) {
-            double v = 0;
-            for (const QuadPoint& q : rule) {
-              double psi[kMaxBasis];
-              l.basis().Evaluate(q.s, q.t, psi);
-              v += q.w * psi[j] * profile(q.s);
-            }
-            u[c * n + j] = static_cast<float>(v * std::sqrt(g.area));
-          }
-        s.root(e)->unshot_energy = static_cast<float>(SquaredNorm(u, 3 * n));
-        s.Transfer(e, s.root(e), r, s.root(r), ctx);
+        const TransferContext ctx = TransferProfile(s, e, r, profile);
         ASSERT_EQ(ctx.counters.quick_links, 1) << "order " << order;
-        const PatchGeometry& gr = s.geometry(r);
-        const ConvexPolygon receiver{
-            {gr.origin, gr.origin + gr.edge_u, gr.origin + gr.edge_u + gr.edge_v, gr.origin + gr.edge_v}};
-        double want = 0;
-        for (int a = 0; a < 8; ++a)
-          for (int b = 0; b < 8; ++b)
-            for (const QuadPoint& q : rule) {
-              const double ss = (a + q.s) / 8, tt = (b + q.t) / 8;
-              want += q.w / 64 * g.area * profile(ss) *
-                      VisibleFormFactor(g.Point(ss, tt), g.normal, receiver, {});
-            }
+        const double want = DeliveredPower(s, e, r, profile);
         EXPECT_LT(testing::RelativeError(ctx.incident[0], want), tolerance)
             << "order " << order << (bright_low ? ", bright at the bottom" : ", dark there")
             << ", receiver from y = " << y0 << ": " << ctx.incident[0] << " want " << want;
