@@ -148,9 +148,8 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
       if (weighted) {
         SeenUnshot(ps, &ps.g[p * Q], dbq, hp);
         for (int c = 0; c < kChannels; ++c) hp[c] *= ps.form[0][p];
-      } else if (ncells <= 1) {  // constant dB over e
-        const double* db = ncells == 0 ? dbq[0] : cell_db[0];
-        for (int c = 0; c < kChannels; ++c) hp[c] = db[c] * ps.form[0][p];
+      } else if (ncells == 0) {  // constant dB over e
+        for (int c = 0; c < kChannels; ++c) hp[c] = dbq[0][c] * ps.form[0][p];
       } else {
         std::fill(hp, hp + kChannels, 0.0);
         for (int k = 0; k < ncells; ++k) {
@@ -201,22 +200,23 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
     }
   }
   if (ps.near && !partial && !quick) {
-    RefineNearPower(ps, vis, dbq, dbq[0], kNearShare, kMaxNearDepth, proj);
+    RefineNearPower(ps, vis, {ps.outer_on_receiver, ps.ue, dbq, dbq[0], kNearShare, 0, kMaxNearDepth},
+                    proj);
   } else if (ps.near && !partial && ps.large_share) {
-    // On the node rule's side, the emitter's mean. What varies about it (its light less the
-    // mean) is integrated over the emitter's own nodes, where the power is exact for its
-    // polynomial: a receiver node next to the contact would weigh the emitter's few nodes by
-    // a kernel that peaks between them (SeenUnshot alone: at epsilon 1 the closed box
-    // 1 x 1 x 3 of reflectance 0.95 lost 2.1 % at order 3; the mean alone 0.54 %; this 0.000 %).
-    // Split by the mean and the rest rather than by whether this shot's light varies, the
-    // rule stays one linear map of the emitter's light, so a fixed mesh converges to one
-    // answer in any shooting order (switching by it put office-room's surfaces 1.3 % apart).
+    // On the node rule's side: over the receiver the emitter's mean, over the emitter its
+    // light. Over the receiver, what varies about the light (its light less the mean) is then
+    // integrated over the emitter's own nodes, to the same absolute tolerance: a receiver node
+    // next to the contact would weigh the emitter's few nodes by a kernel that peaks between
+    // them (SeenUnshot alone: at epsilon 1 the closed box 1 x 1 x 3 of reflectance 0.95 lost
+    // 2.1 % at order 3; the mean alone 0.54 %; this 0.000 %). Split by the mean and the rest,
+    // not by whether this shot's light varies, the quick link's rule is one linear map of the
+    // emitter's light (switching by it put office-room's surfaces 1.3 % apart between two
+    // shooting orders on its fixed mesh at epsilon 1).
     double mean[kChannels];
     for (int c = 0; c < kChannels; ++c) mean[c] = te.psi[0][0] * ps.ue[c * ne] * inv_sqrt_ae;
-    RefineNearPower(ps, vis, dbq, mean, kQuickNearShare, kQuickNearDepth, proj);
-    if (weighted) {
-      PairSamples rest = ps;
-      rest.outer_on_receiver = false;
+    const double tol = RefineNearPower(
+        ps, vis, {ps.outer_on_receiver, ps.ue, dbq, mean, kQuickNearShare, 0, kQuickNearDepth}, proj);
+    if (weighted && tol > 0) {
       float ue_rest[kChannels * kMaxBasis];
       std::copy(ps.ue, ps.ue + kChannels * ne, ue_rest);
       double db_rest[kMaxPoints][kChannels];
@@ -224,9 +224,8 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
         ue_rest[c * ne] = 0;
         for (int q = 0; q < Q; ++q) db_rest[q][c] = dbq[q][c] - mean[c];
       }
-      rest.ue = ue_rest;
       double proj_rest[kChannels][kMaxBasis] = {};
-      RefineNearPower(rest, vis, db_rest, nullptr, kQuickNearShare, kQuickNearDepth, proj_rest);
+      RefineNearPower(ps, vis, {false, ue_rest, db_rest, nullptr, 0, tol, kQuickNearDepth}, proj_rest);
       for (int c = 0; c < kChannels; ++c) proj[c][0] += proj_rest[c][0];
     }
   }
@@ -262,38 +261,44 @@ void TransferKernel::SeenUnshot(const PairSamples& ps, const double* g,
   for (int c = 0; c < kChannels; ++c) db[c] = te.psi[0][0] * ps.ue[c * ne] * inv_sqrt_ae;
 }
 
-void TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis,
-                                     const double (*dbq)[kChannels], const double* db_const,
-                                     double share, int max_depth, double (*proj)[kMaxBasis]) const {
+double TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis, const NearPower& np,
+                                       double (*proj)[kMaxBasis]) const {
   // Only where visibility is the same for the whole pair: a partial link is refined until
   // its whole transport is below the threshold, and its visibility is known at nodes only.
   for (int p = 1; p < ps.P; ++p)
-    if (vis[p] != vis[0]) return;
+    if (vis[p] != vis[0]) return 0;
   const double v = vis[0];
-  if (v == 0) return;
+  if (v == 0) return 0;
   const double sqrt_ar = std::sqrt(ps.fr.area);
   const QuadCell whole{{0, 0}, {1, 0}, {0, 1}, 1.0};
   double coarse[kChannels], out[kChannels] = {0, 0, 0};
-  double tol = 0;
-  if (ps.outer_on_receiver) {
+  // The power (W) is `unit` times the integral over the outer side's reference domain.
+  const double unit = (np.on_receiver ? ps.fr.area : ps.fe.area) * v * tr_.psi[0][0];
+  auto tolerance = [&] {
+    if (np.tol > 0) return np.tol;
+    double t = 0;
+    for (int c = 0; c < kChannels; ++c) t += np.share * std::fabs(coarse[c]) * unit;
+    return t;
+  };
+  if (np.on_receiver) {
     // proj_0 = sqrt(A_r) v dB integral over r of FF(x -> e), dB constant over e (db_const).
     Vec3 corners[4];
     const int nc = ElementCorners(ps.ge->shape, ps.fe, corners);
     auto f = [&](double s, double t, double* val) {
       const double ff =
           PointPolygonFormFactor(ps.fr.Point(s, t), gr_.normal, corners, nc, ps.ge->normal);
-      for (int c = 0; c < kChannels; ++c) val[c] = ff * db_const[c];
+      for (int c = 0; c < kChannels; ++c) val[c] = ff * np.db_const[c];
     };
     for (int c = 0; c < kChannels; ++c) {
       coarse[c] = 0;
-      for (int p = 0; p < ps.P; ++p) coarse[c] += tr_.points[p].w * ps.form[0][p] * db_const[c];
-      tol += share * std::fabs(coarse[c]);
+      for (int p = 0; p < ps.P; ++p) coarse[c] += tr_.points[p].w * ps.form[0][p] * np.db_const[c];
     }
-    Adaptive(gr_.shape, tr_, f, whole, coarse, tol, 1, max_depth, out);
+    const double tol = tolerance();
+    Adaptive(gr_.shape, tr_, f, whole, coarse, tol / unit, 1, np.max_depth, out);
     for (int c = 0; c < kChannels; ++c) proj[c][0] = sqrt_ar * v * tr_.psi[0][0] * out[c];
-    return;
+    return tol;
   }
-  // proj_0 = A_e v / sqrt(A_r) integral over e of dB(y) FF(y -> r).
+  // proj_0 = A_e v / sqrt(A_r) integral over e of dB(y) FF(y -> r), dB = the polynomial ue.
   Vec3 corners[4];
   const int nc = ElementCorners(gr_.shape, ps.fr, corners);
   const int ne = ps.le->count();
@@ -305,17 +310,18 @@ void TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis,
     ps.le->basis().Evaluate(s, t, psi);
     for (int c = 0; c < kChannels; ++c) {
       double db = 0;
-      for (int j = 0; j < ne; ++j) db += psi[j] * ps.ue[c * ne + j];
+      for (int j = 0; j < ne; ++j) db += psi[j] * np.ue[c * ne + j];
       val[c] = ff * db * inv_sqrt_ae;
     }
   };
   for (int c = 0; c < kChannels; ++c) {
     coarse[c] = 0;
-    for (int q = 0; q < ps.Q; ++q) coarse[c] += ps.te->points[q].w * ps.form[1][q] * dbq[q][c];
-    tol += share * std::fabs(coarse[c]);
+    for (int q = 0; q < ps.Q; ++q) coarse[c] += ps.te->points[q].w * ps.form[1][q] * np.dbq[q][c];
   }
-  Adaptive(ps.ge->shape, *ps.te, f, whole, coarse, tol, 1, max_depth, out);
+  const double tol = tolerance();
+  Adaptive(ps.ge->shape, *ps.te, f, whole, coarse, tol / unit, 1, np.max_depth, out);
   for (int c = 0; c < kChannels; ++c) proj[c][0] = ps.fe.area * v / sqrt_ar * tr_.psi[0][0] * out[c];
+  return tol;
 }
 
 }  // namespace hrad

@@ -176,7 +176,8 @@ class TransferKernel {
              double err_emitter, double siblings, Side side = Side::kChoose);
   // Gathers with the given per-node visibility, or (null) its own estimate.
   // `quick`: the link's whole transport is a small share of the threshold; near-field
-  // detail of the polynomials is not worth resolving (the mean over each element is used),
+  // detail of the polynomials is not worth resolving (no near cells: on the receiver's nodes
+  // the emitter's light as SeenUnshot weighs it, on the emitter's nodes the receiver's mean),
   // but the power of one that takes a large share of its emitter's light still is, to a
   // looser tolerance (PairSamples::large_share).
   void Gather(int emitter, PairSamples& ps, const double* given_vis = nullptr, bool quick = false);
@@ -186,14 +187,21 @@ class TransferKernel {
   // node is seen, the emitter's mean.
   void SeenUnshot(const PairSamples& ps, const double* g, const double (*dbq)[kChannels],
                   double* db) const;
+  // What RefineNearPower integrates, and how finely.
+  struct NearPower {
+    bool on_receiver;  // the outer integral over the receiver's domain, else the emitter's
+    const float* ue;   // over the emitter: its light, the polynomial's coefficients
+    const double (*dbq)[kChannels];  // the same at the emitter's nodes
+    const double* db_const;          // over the receiver: the emitter's light, constant over it
+    double share;      // tolerance, relative to the node rule's estimate of the power ...
+    double tol;        // ... or (> 0) absolute, W
+    int max_depth;     // the adaptive rule's deepest level
+  };
   // The power moment of a near link (proj[c][0]) by adaptive quadrature of the outer
-  // integral, replacing the node rule's; where visibility is uniform over the pair.
-  // On the side the node rule took (outer_on_receiver); over the receiver, the emitter's
-  // light is taken as db_const (unused on the emitter's side). `share`: the adaptive rule's
-  // relative tolerance; `max_depth`: its deepest level.
-  void RefineNearPower(const PairSamples& ps, const double* vis, const double (*dbq)[kChannels],
-                       const double* db_const, double share, int max_depth,
-                       double (*proj)[kMaxBasis]) const;
+  // integral over one side, in place of the node rule's; where visibility is uniform over
+  // the pair. Returns the absolute tolerance it used (W), 0 where it did nothing.
+  double RefineNearPower(const PairSamples& ps, const double* vis, const NearPower& np,
+                         double (*proj)[kMaxBasis]) const;
   // Visibility at the nodes of one side (0 receiver, 1 emitter) of a partial pair, from
   // jittered rays to the other element.
   void DenseVisibility(int emitter, const PairSamples& ps, int side, double* vis) const;
