@@ -14,6 +14,8 @@ the surfaces' averages, or over fixed sample points of every patch (errors that 
 surface's average still count there). A dotted line marks what the reference resolves (its stated error, or its
 distance to its own check solve). Every point is measured; the title says on which machine
 and against which reference. Prints, per order, the cheapest point reaching 1 % and 0.1 %.
+Points solved with several visibility seeds (`--visibility-seeds N`) carry a bar from the
+smallest to the largest error over the seeds: the rays' noise.
 """
 import argparse
 import json
@@ -91,6 +93,14 @@ def draw(data, points, key, x_key, x_label, name, out, front=False):
         xs = [p[x_key] for p in pts]
         ys = [max(p["error"][key], 1e-9) for p in pts]
         ax.plot(xs, ys, "o-", color=COLOURS.get(order), label=f"order {order}")
+        spread = [p.get("error_over_seeds", {}).get(key) for p in pts]
+        if any(spread):
+            bars = [(x, y, s) for x, y, s in zip(xs, ys, spread) if s]
+            ax.errorbar([b[0] for b in bars], [b[1] for b in bars],
+                        yerr=[[max(b[1] - max(b[2]["min"], 1e-9), 0) for b in bars],
+                              [max(b[2]["max"] - b[1], 0) for b in bars]],
+                        fmt="none", ecolor=COLOURS.get(order), elinewidth=1, capsize=3,
+                        alpha=0.7)
         for p, x, y in zip(pts, xs, ys):
             ax.annotate(f"{p['epsilon']:g}", (x, y), textcoords="offset points", xytext=(4, 4),
                         fontsize=7, color=COLOURS.get(order))
@@ -108,6 +118,9 @@ def draw(data, points, key, x_key, x_label, name, out, front=False):
     ax.set_ylabel("L1 radiosity error (relative, "
                   + ("pointwise" if key == "pointwise_l1" else "surface averages") + ")")
     ax.grid(True, which="both", alpha=0.3)
+    seeds = max((p.get("error_over_seeds", {}).get("seeds", 1) for p in points), default=1)
+    if seeds > 1:
+        ax.plot([], [], " ", label=f"bars: min-max over {seeds} visibility seeds")
     ax.legend()
     what = "error versus solve time" if x_key == "wall_seconds" else "error versus elements"
     if key == "pointwise_l1":

@@ -43,8 +43,10 @@ std::string MachineName() {
 }
 
 // A measured solve takes the arguments' receiver detail; the reference does not.
-SolveOptions Options(const AccuracyArgs& a, int order, double epsilon, bool measured = false) {
+SolveOptions Options(const AccuracyArgs& a, int order, double epsilon, bool measured = false,
+                     int64_t seed = 0) {
   SolveOptions o;
+  o.visibility_seed = seed;
   o.order = order;
   o.epsilon = epsilon;
   o.convergence = a.convergence;
@@ -169,6 +171,21 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Mean, standard deviation (n - 1), min and max of one error measure over the seeds.
+json Spread(const std::vector<AccuracyError>& errors, double AccuracyError::*measure) {
+  double sum = 0, lo = 1e300, hi = -1e300;
+  for (const AccuracyError& e : errors) {
+    sum += e.*measure;
+    lo = std::min(lo, e.*measure);
+    hi = std::max(hi, e.*measure);
+  }
+  const double mean = sum / errors.size();
+  double ss = 0;
+  for (const AccuracyError& e : errors) ss += (e.*measure - mean) * (e.*measure - mean);
+  const double sd = errors.size() > 1 ? std::sqrt(ss / (errors.size() - 1)) : 0.0;
+  return {{"mean", mean}, {"sd", sd}, {"min", lo}, {"max", hi}};
+}
+
 }  // namespace
 
 int RunAccuracy(const AccuracyArgs& a) {
@@ -180,6 +197,8 @@ int RunAccuracy(const AccuracyArgs& a) {
     if (!(e > 0 && e < 1)) throw std::invalid_argument("--epsilons: each must be in (0, 1)");
   if (a.repetitions < 1 || a.repetitions > 100)
     throw std::invalid_argument("--repetitions must be in [1, 100]");
+  if (a.visibility_seeds < 1 || a.visibility_seeds > 1000)
+    throw std::invalid_argument("--visibility-seeds must be in [1, 1000]");
   if (a.reference_order < 1 || a.reference_order > 3)
     throw std::invalid_argument("--reference-order must be 1, 2 or 3");
   if (a.samples_per_side < 1 || a.samples_per_side > 64)
@@ -220,10 +239,11 @@ int RunAccuracy(const AccuracyArgs& a) {
     double epsilon;
     std::vector<double> walls, loads;
     json stats, error;
+    std::vector<AccuracyError> seed_errors;  // seeds 0 .. visibility_seeds - 1
   };
   std::vector<Point> points;
   for (int o : a.orders)
-    for (double e : a.epsilons) points.push_back({o, e, {}, {}, {}, {}});
+    for (double e : a.epsilons) points.push_back({o, e, {}, {}, {}, {}, {}});
   const int total = static_cast<int>(points.size()) * a.repetitions;
   int done = 0;
   for (int rep = 0; rep < a.repetitions; ++rep)
@@ -237,6 +257,14 @@ int RunAccuracy(const AccuracyArgs& a) {
         if (k > 0) err.pointwise_l1 = PointwiseL1(s.points, ref.points);
         p.stats = s.stats;
         p.error = ToJson(err);
+        p.seed_errors.push_back(err);
+        for (int seed = 1; seed < a.visibility_seeds; ++seed) {  // untimed
+          const Sample other =
+              Solve(scene, Options(a, p.order, p.epsilon, /*measured=*/true, seed), k);
+          AccuracyError e = CompareSurfaces(other.surfaces, ref.surfaces);
+          if (k > 0) e.pointwise_l1 = PointwiseL1(other.points, ref.points);
+          p.seed_errors.push_back(e);
+        }
       }
       ++done;
       if (!a.quiet) {
@@ -244,11 +272,17 @@ int RunAccuracy(const AccuracyArgs& a) {
         if (k > 0)
           std::snprintf(pointwise, sizeof pointwise, ", pointwise %.3g %%",
                         100 * p.error["pointwise_l1"].get<double>());
+        char seeds[96] = "";
+        if (rep == 0 && a.visibility_seeds > 1) {
+          const json l1 = Spread(p.seed_errors, &AccuracyError::l1);
+          std::snprintf(seeds, sizeof seeds, ", over %d seeds %.3g +- %.2g %%", a.visibility_seeds,
+                        100 * l1["mean"].get<double>(), 100 * l1["sd"].get<double>());
+        }
         std::fprintf(stderr, "accuracy: [%d/%d] order %d, epsilon %g: %.2f s, %lld elements, "
-                             "L1 %.3g %%%s\n",
+                             "L1 %.3g %%%s%s\n",
                      done, total, p.order, p.epsilon, s.wall_seconds,
                      static_cast<long long>(s.stats["elements"].get<int64_t>()),
-                     100 * p.error["l1"].get<double>(), pointwise);
+                     100 * p.error["l1"].get<double>(), pointwise, seeds);
       }
     }
 
@@ -260,7 +294,8 @@ int RunAccuracy(const AccuracyArgs& a) {
                    {"receiver_detail", a.receiver_detail},
                    {"sibling_share", a.sibling_share},
                    {"visibility_draws", a.visibility_draws},
-                   {"repetitions", a.repetitions}, {"samples_per_side", k}};
+                   {"repetitions", a.repetitions}, {"visibility_seeds", a.visibility_seeds},
+                   {"samples_per_side", k}};
   j["reference"] = ref.description;
   j["points"] = json::array();
   for (const Point& p : points) {
@@ -272,6 +307,14 @@ int RunAccuracy(const AccuracyArgs& a) {
     pj["wall_max"] = *std::max_element(p.walls.begin(), p.walls.end());
     pj["load_average_max"] = *std::max_element(p.loads.begin(), p.loads.end());
     pj["error"] = p.error;
+    if (a.visibility_seeds > 1) {
+      json spread = {{"seeds", a.visibility_seeds},
+                     {"l1", Spread(p.seed_errors, &AccuracyError::l1)},
+                     {"l2", Spread(p.seed_errors, &AccuracyError::l2)},
+                     {"worst", Spread(p.seed_errors, &AccuracyError::worst)}};
+      if (k > 0) spread["pointwise_l1"] = Spread(p.seed_errors, &AccuracyError::pointwise_l1);
+      pj["error_over_seeds"] = spread;
+    }
     j["points"].push_back(pj);
   }
   outputs.Write(handle, j.dump(1) + "\n");

@@ -3,8 +3,9 @@
 // Solves the scene sequentially at every (order, epsilon), repetitions interleaved (every
 // point once, then again), and measures each against a reference: the exact answers of an
 // analytic built-in, or else a converged solution computed once and cached in
-// DIR/reference.json (reused while its settings match). Writes DIR/accuracy.json, which
-// analysis/accuracy.py draws.
+// DIR/reference.json (reused while its settings match). With --visibility-seeds N each
+// point is solved again with N - 1 other draws of the rays, untimed: the spread of its error
+// over them is the rays' noise. Writes DIR/accuracy.json, which analysis/accuracy.py draws.
 #pragma once
 
 #include <string>
@@ -22,6 +23,9 @@ struct AccuracyArgs {
   double sibling_share = 0;    // SolveOptions::sibling_share of the measured solves
   std::string visibility_draws = "fresh";  // frozen or fresh: every solve's, the reference's too
   int repetitions = 3;
+  // Visibility seeds per point (SolveOptions::visibility_seed 0 .. N - 1): seed 0 is timed and
+  // its error reported as the point's; with N > 1 the error's spread over the seeds too.
+  int visibility_seeds = 1;
   int reference_order = 3;
   double reference_epsilon = 0;  // 0: a quarter of the smallest epsilon
   int samples_per_side = 4;      // sample points per patch side (converged reference)

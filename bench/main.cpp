@@ -403,6 +403,11 @@ int RunScenes() {
                         "frozen (the same at every shot; a fixed mesh is then one discrete "
                         "system in any shooting order)")
       ->capture_default_str();
+  cmd_solve->add_option("--visibility-seed", solve.options.visibility_seed,
+                        "Which draw of the jittered visibility and culling rays: 0 the default; "
+                        "solving with a few seeds shows how much of an answer is the rays' noise "
+                        "(README, how noisy is an answer)")
+      ->capture_default_str();
   cmd_solve->add_flag("--force-effects", solve.options.force_all_effects,
                       "Simulate every effect even where it cannot change the answer");
   cmd_solve->add_flag("--no-cull", no_cull,
@@ -487,6 +492,11 @@ int RunScenes() {
       ->capture_default_str();
   cmd_accuracy->add_option("--repetitions", accuracy.repetitions,
                            "Timed solves per point (interleaved; the median is reported)")
+      ->capture_default_str();
+  cmd_accuracy->add_option("--visibility-seeds", accuracy.visibility_seeds,
+                           "Solve each point with this many draws of the rays (visibility seeds "
+                           "0 .. N-1; seed 0 timed): the error's spread over them, the rays' "
+                           "noise, in error_over_seeds")
       ->capture_default_str();
   cmd_accuracy->add_option("--reference-order", accuracy.reference_order,
                            "Order of the converged reference (scenes without exact answers)")

@@ -85,6 +85,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"receiver_detail", o.receiver_detail},
                  {"sibling_share", o.sibling_share},
                  {"visibility_draws", VisibilityDrawsName(o.fresh_visibility)},
+                 {"visibility_seed", o.visibility_seed},
                  {"cull", o.cull},
                  {"order_seed", o.order_seed},
                  {"order_batch", o.order_batch}};

@@ -66,7 +66,8 @@ bool Solver::MakeCullingRays(int emitter, int64_t shot, TransferContext& ctx) co
   const Vec3 nz = ge.normal;
   const Vec3 nx = Normalize(ge.edge_u);
   const Vec3 ny = Cross(nz, nx);
-  uint64_t h = SplitMix64(static_cast<uint64_t>(emitter) * 0x9e37ull + static_cast<uint64_t>(shot));
+  uint64_t h = SplitMix64(static_cast<uint64_t>(emitter) * 0x9e37ull + static_cast<uint64_t>(shot)) ^
+               SeedDraw(options_.visibility_seed);
   std::vector<Segment>& rays = ctx.cull_rays;
   rays.clear();
   rays.reserve(kPointGrid * kPointGrid * kDirectionGrid * kDirectionGrid);

@@ -13,4 +13,10 @@ inline uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// What a visibility seed (SolveOptions::visibility_seed) mixes into the ray hashes: nothing
+// for seed 0, so the default draw is the same with or without it.
+inline uint64_t SeedDraw(int64_t seed) {
+  return seed == 0 ? 0 : SplitMix64(0x5eed5eedull ^ SplitMix64(static_cast<uint64_t>(seed)));
+}
+
 }  // namespace hrad

@@ -40,6 +40,8 @@ std::string SolveOptions::Validate() const {
   if (!(std::isfinite(sibling_share) && sibling_share >= 0 && sibling_share <= 100))
     return "sibling-share must be in [0, 100], got " + std::to_string(sibling_share);
   if (order_seed < 0) return "order-seed must be 0 or positive, got " + std::to_string(order_seed);
+  if (visibility_seed < 0)
+    return "visibility-seed must be 0 or positive, got " + std::to_string(visibility_seed);
   return "";
 }
 

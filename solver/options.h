@@ -65,6 +65,11 @@ struct SolveOptions {
   // discrete system whatever the shooting order: what the variants' agreement checks hold a
   // parallel run to. README, "Exact answers, hard cases, energy balance".
   bool fresh_visibility = true;
+  // Which draw of every jittered ray the solve casts (first looks, gathers, culling). 0: the
+  // default draw; another seed gives another, equally likely solution, so solving with a few
+  // seeds measures how much of an answer's error is the rays' noise (README, "How noisy is an
+  // answer?").
+  int64_t visibility_seed = 0;
   int64_t max_elements = 50'000'000;  // refinement stops here (reported), memory guard
   int64_t max_shots = 10'000'000;     // shooting iterations guard (reported if hit)
 

@@ -215,9 +215,10 @@ class TransferKernel {
   // k-th shot (k from 0) with fresh draws (SolveOptions::fresh_visibility), draw 0 at every
   // shot with frozen ones. Draw 0 adds nothing to the hash, so an emitter's first shot casts
   // the same rays either way, and a scene whose emitters shoot once gets the same answer.
+  // The solve's visibility seed (SolveOptions::visibility_seed) is in it too; seed 0 adds nothing.
   uint64_t ShotDraw(int emitter) const {
     const uint64_t k = s_.options_.fresh_visibility ? s_.shots(emitter) : 0;
-    return k == 0 ? 0 : SplitMix64(k);
+    return (k == 0 ? 0 : SplitMix64(k)) ^ SeedDraw(s_.options_.visibility_seed);
   }
 
   const Solver& s_;

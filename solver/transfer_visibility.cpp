@@ -119,7 +119,8 @@ void TransferKernel::ClassifyVisibility(int emitter, PairSamples& ps) {
   // jittered by a hash of the pair's place: unbiased, so a shadow it misses is a share of
   // the transport bounded in expectation (Refine's MissBound), which aligned nodes are not
   // (a shadow edge between fixed nodes is missed at every level of refinement).
-  uint64_t h = HashElement(HashElement(receiver_ * 0x6dull + emitter, *ps.r), *ps.e);
+  uint64_t h = HashElement(
+      HashElement((receiver_ * 0x6dull + emitter) ^ SeedDraw(s_.options_.visibility_seed), *ps.r), *ps.e);
   Segment segs[16];
   int m = 0;
   for (int a = 0; a < 4; ++a)

@@ -88,6 +88,30 @@ TEST(AccuracyCommand, ExactSceneErrorFallsWithEpsilon) {
   EXPECT_FALSE(fs::exists(dir / "reference.json"));  // exact answers need no reference solve
 }
 
+// Other draws of the rays give other errors; seed 0's is the point's, the one reported
+// without seeds.
+TEST(AccuracyCommand, VisibilitySeedsGiveTheErrorsSpread) {
+  const fs::path one = FreshDir("seed0"), four = FreshDir("seeds4");
+  const std::string args = "accuracy occluded-plates:occluder=strip --orders 3 --epsilons 1e-3 "
+                           "--repetitions 1 -q --out ";
+  const CommandRun a = Hrad(args + one.string());
+  const CommandRun b = Hrad(args + four.string() + " --visibility-seeds 4");
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_EQ(b.status, 0) << b.output;
+  const nlohmann::json p = ReadJson(four / "accuracy.json")["points"][0];
+  EXPECT_EQ(p["error"], ReadJson(one / "accuracy.json")["points"][0]["error"]);
+  EXPECT_FALSE(ReadJson(one / "accuracy.json")["points"][0].contains("error_over_seeds"));
+  const nlohmann::json& s = p["error_over_seeds"];
+  EXPECT_EQ(s["seeds"], 4);
+  const double l1 = p["error"]["l1"];
+  EXPECT_LE(s["l1"]["min"].get<double>(), l1);
+  EXPECT_GE(s["l1"]["max"].get<double>(), l1);
+  EXPECT_GT(s["l1"]["max"].get<double>(), s["l1"]["min"].get<double>());  // the rays differ
+  EXPECT_GT(s["l1"]["sd"].get<double>(), 0);
+  EXPECT_LE(s["l1"]["mean"].get<double>(), s["l1"]["max"].get<double>());
+  EXPECT_GE(s["l1"]["mean"].get<double>(), s["l1"]["min"].get<double>());
+}
+
 TEST(AccuracyCommand, ConvergedReferenceIsCachedAndReused) {
   const fs::path dir = FreshDir("reference");
   const std::string args = "accuracy cornell --orders 1,2 --epsilons 3e-2 --repetitions 1 "
@@ -128,7 +152,8 @@ TEST(AccuracyCommand, ConvergedReferenceIsCachedAndReused) {
 TEST(AccuracyCommand, BadArgumentsExit2AndWriteNothing) {
   const fs::path dir = FreshDir("bad");
   for (const std::string bad : {"--orders 4 --epsilons 1e-3", "--orders 1 --epsilons 0",
-                                "--orders 1 --epsilons 1e-3 --repetitions 0"}) {
+                                "--orders 1 --epsilons 1e-3 --repetitions 0",
+                                "--orders 1 --epsilons 1e-3 --visibility-seeds 0"}) {
     const CommandRun r = Hrad("accuracy cornell " + bad + " -q --out " + dir.string());
     EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
     EXPECT_FALSE(fs::exists(dir / "accuracy.json")) << bad;

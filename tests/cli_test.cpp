@@ -105,6 +105,25 @@ TEST(Cli, OrderSeedIsRecorded) {
   EXPECT_EQ(nlohmann::json::parse(Read(json))["config"]["order_seed"], 5);
 }
 
+// Seed 0 is the default draw; another seed casts other rays (another answer in shadow).
+TEST(Cli, VisibilitySeedIsRecordedAndDrawsOtherRays) {
+  const fs::path base = Dir() / "vseed_default.json", zero = Dir() / "vseed0.json",
+                 three = Dir() / "vseed3.json";
+  const std::string solve = "solve occluded-plates:occluder=strip -q --order 3 --json ";
+  ASSERT_EQ(Hrad(solve + base.string()).status, 0);
+  ASSERT_EQ(Hrad(solve + zero.string() + " --visibility-seed 0").status, 0);
+  ASSERT_EQ(Hrad(solve + three.string() + " --visibility-seed 3").status, 0);
+  const nlohmann::json b = nlohmann::json::parse(Read(base)), z = nlohmann::json::parse(Read(zero)),
+                       t = nlohmann::json::parse(Read(three));
+  EXPECT_EQ(t["config"]["visibility_seed"], 3);
+  EXPECT_EQ(z["surfaces"], b["surfaces"]);
+  EXPECT_EQ(z["stats"]["visibility_rays"], b["stats"]["visibility_rays"]);
+  EXPECT_NE(t["surfaces"], b["surfaces"]);
+  const CommandRun negative = Hrad("solve cornell --visibility-seed -2");
+  EXPECT_EQ(negative.status, 2);
+  EXPECT_NE(negative.output.find("visibility-seed must be"), std::string::npos) << negative.output;
+}
+
 TEST(Cli, OrderBatchIsRecordedAndChecked) {
   const fs::path json = Dir() / "batched.json";
   const CommandRun r = Hrad("solve cornell -q --epsilon 1e-2 --order-batch 4 --json " + json.string());
