@@ -37,6 +37,46 @@ double MissBound(int m) {
   return std::pow(static_cast<double>(m) / (m + 1), m) / (m + 1);
 }
 
+// A link the first look saw no shadow boundary on is gathered with fresh rays, as many as
+// keep their noise (the standard deviation of the power they let through) below this share
+// of the threshold. Unbiased, each such link's error is noise, but a link may carry up to
+// 1 / MissBound (45) thresholds, and 16 rays let a visible share q through with a deviation
+// of sqrt(q (1 - q) / 16). On occluded-plates at the default epsilon, the links at the edge
+// of an umbra that the first look took as hidden (truly 3-8 % visible) carried 1-4
+// thresholds each, and over 24 visibility seeds the receiver's error had a deviation of
+// 0.4-1.5 % (up to 4.4 % off at order 3). With 0.1 it was 0.2-0.7 %, with 0.02 0.12-0.33 %
+// (at most 0.71 % off), for 37 % more rays on cornell and 5 % on office-room.
+constexpr double kGatherNoise = 0.02;
+
+// The rays that hold a gather of `transport` (W, unoccluded) to kGatherNoise of the
+// threshold: the visible share's deviation is at most 0.3 / sqrt(n) where the first look's
+// 16 rays saw no boundary (q (1 - q) <= 0.09 up to q = 0.1, a share that 16 rays miss with
+// probability 0.19). 16 below 0.27 thresholds, kMaxClearRays (256) above 1.07: up to the
+// 45 thresholds such a link may carry, its deviation is then at most 0.84 of the threshold.
+int GatherRays(double transport, double threshold) {
+  const double x = 0.3 * transport / (kGatherNoise * threshold);
+  return static_cast<int>(std::clamp(std::ceil(x * x), 16.0, static_cast<double>(kMaxClearRays)));
+}
+
+// The pair's unoccluded transport (W reflected) by the rules: the product rule's sum of the
+// kernel at the node pairs in the far field; near, the larger side's form factors at its
+// nodes. What a visibility estimate's share multiplies.
+double RuleTransport(const PairSamples& ps, const RuleTable& tr) {
+  if (!ps.near) {
+    double sum = 0;
+    for (int p = 0; p < ps.P; ++p) {
+      double row = 0;
+      for (int q = 0; q < ps.Q; ++q) row += ps.te->points[q].w * ps.g[p * ps.Q + q];
+      sum += tr.points[p].w * row;
+    }
+    return ps.delta * ps.fr.area * ps.fe.area * sum;
+  }
+  double fr = 0, fe = 0;
+  for (int p = 0; p < ps.P; ++p) fr += tr.points[p].w * ps.form[0][p];
+  for (int q = 0; q < ps.Q; ++q) fe += ps.te->points[q].w * ps.form[1][q];
+  return ps.delta * std::max(ps.fr.area * fr, ps.fe.area * fe);
+}
+
 // A deliberate slowdown, set only by the regression check's test
 // (HRAD_TEST_EXTRA_KERNEL_WORK=N): N more samplings of the kernel at every element pair,
 // their values discarded, so the answer and every work counter stay the same and only the
@@ -293,7 +333,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
       plan_tasks_->push_back({r, e});
       return true;
     }
-    const double clear = ClearShare(emitter, ps, 16, 0x8f);
+    const double clear = ClearShare(emitter, ps, GatherRays(RuleTransport(ps, tr_), threshold_), 0x8f);
     if (clear == 0) return false;
     double vis[kMaxPoints];
     std::fill(vis, vis + ps.P, clear);

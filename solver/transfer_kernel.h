@@ -16,6 +16,8 @@
 namespace hrad {
 
 inline constexpr int kMaxPoints = 16;
+// The most rays one clear-share estimate casts (TransferKernel::ClearShare).
+inline constexpr int kMaxClearRays = 256;
 
 // An element rule with the basis evaluated at its nodes, built once per shape and order.
 struct RuleTable {
@@ -208,8 +210,8 @@ class TransferKernel {
   // The emitter's unshot radiosity at element point (s, t), summed over channels (>= 0),
   // where its subtree (or a lazy copy's source) knows it: what a ray sampled there carries.
   double EmitterWeight(const PairSamples& ps, double s, double t) const;
-  // The kernel-weighted clear share of `rays` (at most 16) jittered segments between the two
-  // elements; `salt` makes independent sets.
+  // The kernel-weighted clear share of `rays` (at most kMaxClearRays) jittered segments
+  // between the two elements; `salt` makes independent sets.
   double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt) const;
   // What the jittered estimates' hashes take of the emitter's shot: draw k at the emitter's
   // k-th shot (k from 0) with fresh draws (SolveOptions::fresh_visibility), draw 0 at every

@@ -224,42 +224,20 @@ double TransferKernel::EmitterWeight(const PairSamples& ps, double s, double t) 
 
 double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
                                   uint64_t salt) const {
-  HRAD_CHECK_LE(kRays, 16);
+  HRAD_CHECK(kRays >= 1 && kRays <= kMaxClearRays);
   const PatchGeometry& ge = *ps.ge;
   uint64_t h =
       HashElement(HashElement((receiver_ * salt + emitter) ^ ShotDraw(emitter), *ps.e), *ps.r);
-  Segment segs[16];
-  double w[16], gk[16];
-  int m = 0;
   // Stratified in s on the receiver and in t on the emitter, the emitter's strata in an
   // order drawn per pair (a Latin hypercube): a fixed order would sample a lattice in those
   // two coordinates, and a shadow whose extent depends on both (an occluder halfway
   // between plates aligned with it) would be sampled with a bias, the same at every link.
-  int order[16];
+  int order[kMaxClearRays];
   for (int k = 0; k < kRays; ++k) order[k] = k;
   for (int k = kRays - 1; k > 0; --k) {
     h = SplitMix64(h);
     std::swap(order[k], order[h % (k + 1)]);
   }
-  for (int k = 0; k < kRays; ++k) {
-    h = SplitMix64(h);
-    double s = (k + UnitFromBits(h)) / kRays;
-    h = SplitMix64(h);
-    double t = UnitFromBits(h);
-    if (gr_.shape == Shape::kTriangle && s + t > 1) s = 1 - s, t = 1 - t;
-    h = SplitMix64(h);
-    double u = UnitFromBits(h);
-    h = SplitMix64(h);
-    double v = (order[k] + UnitFromBits(h)) / kRays;
-    if (ge.shape == Shape::kTriangle && u + v > 1) u = 1 - u, v = 1 - v;
-    const Vec3 x = ps.fr.Point(s, t), y = ps.fe.Point(u, v);
-    const double g = PointKernel(x, gr_.normal, y, ge.normal, s_.r2_min_);
-    if (g > 0) segs[m] = {x, y}, gk[m] = g, w[m++] = g * EmitterWeight(ps, u, v);
-  }
-  if (m == 0) return 1.0;  // no facing sample pair: the analytic part decides
-  uint8_t hit[16];
-  s_.visibility_->Occluded(std::span<const Segment>(segs, m), receiver_, emitter, hit);
-  ctx_.counters.rays += m;
   // Weighted as the transport is, by the kernel (near a contact the nearest pairs carry it)
   // and by the emitter's unshot radiosity (see DenseVisibility). Where the emitter's
   // polynomial is not positive at any sample (a shadowed part of a wall whose pushed light
@@ -267,10 +245,38 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
   // link its whole unoccluded transport though every ray was blocked (a floor triangle into
   // the Cornell tall block's front, +17.5 % on the face in some shooting orders).
   double total = 0, clear = 0, total_g = 0, clear_g = 0;
-  for (int k = 0; k < m; ++k) {
-    total += w[k], total_g += gk[k];
-    if (!hit[k]) clear += w[k], clear_g += gk[k];
+  int facing = 0;
+  constexpr int kChunk = 16;  // rays cast at once
+  for (int k0 = 0; k0 < kRays; k0 += kChunk) {
+    Segment segs[kChunk];
+    double w[kChunk], gk[kChunk];
+    int m = 0;
+    for (int k = k0; k < std::min(kRays, k0 + kChunk); ++k) {
+      h = SplitMix64(h);
+      double s = (k + UnitFromBits(h)) / kRays;
+      h = SplitMix64(h);
+      double t = UnitFromBits(h);
+      if (gr_.shape == Shape::kTriangle && s + t > 1) s = 1 - s, t = 1 - t;
+      h = SplitMix64(h);
+      double u = UnitFromBits(h);
+      h = SplitMix64(h);
+      double v = (order[k] + UnitFromBits(h)) / kRays;
+      if (ge.shape == Shape::kTriangle && u + v > 1) u = 1 - u, v = 1 - v;
+      const Vec3 x = ps.fr.Point(s, t), y = ps.fe.Point(u, v);
+      const double g = PointKernel(x, gr_.normal, y, ge.normal, s_.r2_min_);
+      if (g > 0) segs[m] = {x, y}, gk[m] = g, w[m++] = g * EmitterWeight(ps, u, v);
+    }
+    if (m == 0) continue;
+    uint8_t hit[kChunk];
+    s_.visibility_->Occluded(std::span<const Segment>(segs, m), receiver_, emitter, hit);
+    ctx_.counters.rays += m;
+    facing += m;
+    for (int k = 0; k < m; ++k) {
+      total += w[k], total_g += gk[k];
+      if (!hit[k]) clear += w[k], clear_g += gk[k];
+    }
   }
+  if (facing == 0) return 1.0;  // no facing sample pair: the analytic part decides
   if (!(total > 0)) total = total_g, clear = clear_g;
   return clear == total ? 1.0 : clear / total;
 }

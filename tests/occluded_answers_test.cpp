@@ -2,6 +2,8 @@
 // every order, at the default epsilon and as epsilon falls, and the same answer at any scale.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <tuple>
 
@@ -11,11 +13,12 @@
 namespace hrad {
 namespace {
 
-double SolvedReceiver(const std::string& spec, int order, double epsilon) {
+double SolvedReceiver(const std::string& spec, int order, double epsilon, int64_t seed = 0) {
   SolveOptions o;
   o.order = order;
   o.epsilon = epsilon;
   o.convergence = 0.9999;
+  o.visibility_seed = seed;
   return testing::Solve(MakeBuiltinScene(spec), o).Get("receiver").radiosity[0];
 }
 
@@ -50,6 +53,31 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& p) {
       return std::string(std::get<0>(p.param)) + "_order" + std::to_string(std::get<1>(p.param));
     });
+
+// The rays' noise at the default epsilon, over visibility seeds (each another equally likely
+// draw of every ray). Links the first look took as clear or hidden were gathered with 16 rays
+// whatever they carried, and at the edge of an umbra such links (truly 3-8 % visible) carry
+// several thresholds each: the root mean square error over these eight seeds was 0.6-1.3 %
+// at order 3 (one seed 2.9 % off). Now each gets rays enough for what it carries
+// (kGatherNoise in transfer.cpp).
+TEST(OccludedPlates, TheRaysNoiseStaysSmallAtTheDefaultEpsilon) {
+  for (const char* occluder : {"strip", "pair", "offset"}) {
+    const std::string spec = std::string("occluded-plates:occluder=") + occluder;
+    const ExactRadiosity want = BuiltinExactAnswers(spec)[0];
+    for (int order = 2; order <= 3; ++order) {
+      double sum2 = 0, worst = 0;
+      constexpr int kSeeds = 8;
+      for (int seed = 0; seed < kSeeds; ++seed) {
+        const double e = testing::RelativeError(SolvedReceiver(spec, order, 1e-3, seed), want.radiosity);
+        sum2 += e * e;
+        worst = std::max(worst, e);
+      }
+      const double rms = std::sqrt(sum2 / kSeeds);
+      EXPECT_LT(rms, 0.005) << occluder << ", order " << order << ": worst seed " << worst;
+      EXPECT_LT(worst, 0.01) << occluder << ", order " << order << ": root mean square " << rms;
+    }
+  }
+}
 
 // A grille of eight bars close above the receiver: shadow stripes as far apart as a
 // refined element's nodes. Rays cast from the receiver's nodes saw each stripe whole or not
