@@ -10,6 +10,7 @@ namespace hrad {
 namespace {
 
 constexpr const char* kMagic = "HRADTRACE 1";
+constexpr size_t kWriteBlock = size_t{1} << 15;  // events converted and written at once
 
 const char* KindName(TraceKind k) {
   switch (k) {
@@ -75,7 +76,10 @@ uint64_t WriteTrace(std::ostream& out, const std::vector<std::unique_ptr<TraceBu
   for (const auto& b : buffers) {
     per_worker.push_back(b->size());
     total += b->size();
-    for (size_t i = 0; i < b->size(); ++i) ++per_kind[KindName((*b)[i].kind)];
+    uint64_t by_kind[256] = {};
+    b->ForEach([&](const TraceEvent& e) { ++by_kind[static_cast<uint8_t>(e.kind)]; });
+    for (int k = 0; k < 256; ++k)
+      if (by_kind[k] > 0) per_kind[KindName(static_cast<TraceKind>(k))] += by_kind[k];
   }
   header["workers"] = buffers.size();
   header["events"] = total;
@@ -83,12 +87,20 @@ uint64_t WriteTrace(std::ostream& out, const std::vector<std::unique_ptr<TraceBu
   header["events_per_kind"] = per_kind;
   const std::string head = std::string(kMagic) + "\n" + header.dump() + "\n";
   out.write(head.data(), static_cast<std::streamsize>(head.size()));
+  // Each buffer's records as the file's events, a block at a time (no copy of the trace).
+  std::vector<TraceEvent> block;
+  block.reserve(kWriteBlock);
+  auto flush = [&] {
+    out.write(reinterpret_cast<const char*>(block.data()),
+              static_cast<std::streamsize>(block.size() * sizeof(TraceEvent)));
+    block.clear();
+  };
   for (const auto& b : buffers)
-    for (size_t c = 0; c < b->chunk_count(); ++c) {
-      const std::span<const TraceEvent> events = b->chunk(c);
-      out.write(reinterpret_cast<const char*>(events.data()),
-                static_cast<std::streamsize>(events.size_bytes()));
-    }
+    b->ForEach([&](const TraceEvent& e) {
+      block.push_back(e);
+      if (block.size() == kWriteBlock) flush();
+    });
+  flush();
   return head.size() + total * sizeof(TraceEvent);
 }
 

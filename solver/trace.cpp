@@ -11,7 +11,7 @@
 
 namespace hrad {
 
-void TraceBuffer::Free::operator()(TraceEvent* p) const { std::free(p); }
+void TraceBuffer::Free::operator()(RecordedEvent* p) const { std::free(p); }
 
 namespace trace {
 namespace {
@@ -24,7 +24,7 @@ bool TraceBuffer::NewChunk() {
   void* p = std::aligned_alloc(2u << 20, kChunkBytes);
   if (p == nullptr) return false;
   madvise(p, kChunkBytes, MADV_HUGEPAGE);  // advice: ignored where THP is off
-  chunks_.emplace_back(static_cast<TraceEvent*>(p));
+  chunks_.emplace_back(static_cast<RecordedEvent*>(p));
   used_ = 0;
   return true;
 }

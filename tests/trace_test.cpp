@@ -152,6 +152,67 @@ TEST_P(TraceAddsUp, ToTheRunsCounters) {
   EXPECT_NE(why.find("not an hrad trace"), std::string::npos) << why;
 }
 
+// A worker's buffer holds 24-byte records (kind, code and flag in the start's top bits, mid
+// and end as offsets); the file gets back every event exactly, with its worker: events too
+// large for a record (a wait of 2^32 cycles, a start past 2^56, a code past 7) in three,
+// kept in one chunk even with one or two records left in it; a try_lock's flag; more events
+// than one chunk holds.
+TEST(Trace, BuffersGiveBackEveryEventExactly) {
+  trace::Start(uint64_t{1} << 30);
+  TraceBuffer* b = trace::NewBuffer(3);
+  ASSERT_NE(b, nullptr);
+  constexpr size_t kPerChunk = (size_t{8} << 20) / sizeof(RecordedEvent);
+  std::vector<TraceEvent> want;
+  uint64_t t = 5'000'000'000'000;
+  size_t used = 0;  // records in the buffer's last chunk, as it places them
+  int at_edge = 0;  // extended events placed with one or two records left
+  for (size_t i = 0; i < 2 * kPerChunk + 1000; ++i) {
+    const size_t left = kPerChunk - used;
+    const bool edge = (left == 1 || left == 2) && at_edge < 2;
+    const bool long_wait = edge || i % 100'000 == 7;
+    const uint64_t wait = long_wait ? (uint64_t{5} << 30) + i : i % 1000;
+    TraceEvent e = MakeTraceEvent(i % 3 == 0 ? TraceKind::kLock : TraceKind::kTransfer,
+                                  static_cast<uint8_t>(i % 5), t, t + wait, t + wait + 17,
+                                  static_cast<uint32_t>(i), static_cast<uint32_t>(i * 7));
+    e.reserved = i % 11 == 0 ? 1 : 0;
+    if (i == 12) e.code = 9;
+    if (i == 13) e.start = e.mid = e.end = uint64_t{1} << 57;
+    const size_t n = RecordedEvent::Records(e);
+    EXPECT_EQ(n, long_wait || i == 12 || i == 13 ? 3u : 1u) << i;
+    at_edge += edge;
+    if (used + n > kPerChunk) used = 0;
+    used += n;
+    b->Add(e);
+    e.worker = 3;
+    want.push_back(e);
+    t += wait + 20;
+  }
+  EXPECT_EQ(at_edge, 2);
+  const std::vector<std::unique_ptr<TraceBuffer>> buffers = trace::Stop();
+  ASSERT_EQ(buffers.size(), 1u);
+  EXPECT_EQ(buffers[0]->size(), want.size());
+  EXPECT_EQ(buffers[0]->dropped(), 0u);
+  const fs::path path = fs::path(::testing::TempDir()) / "hrad_trace_test.buffers.trace";
+  {
+    std::ofstream out(path, std::ios::binary);
+    WriteTrace(out, buffers, json{{"variant", "sequential"}, {"threads", 1}});
+  }
+  std::string why;
+  const std::optional<Trace> back = ReadTrace(path.string(), &why);
+  ASSERT_TRUE(back) << why;
+  ASSERT_EQ(back->events.size(), want.size());
+  EXPECT_EQ(back->header["events"], want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    const TraceEvent& g = back->events[i];
+    const TraceEvent& w = want[i];
+    ASSERT_TRUE(g.start == w.start && g.mid == w.mid && g.end == w.end && g.a == w.a &&
+                g.b == w.b && g.kind == w.kind && g.code == w.code && g.worker == w.worker &&
+                g.reserved == w.reserved)
+        << "event " << i << ": start " << g.start << " mid " << g.mid << " want " << w.start
+        << ", " << w.mid;
+  }
+}
+
 // Past its memory limit a trace keeps what fits, counts the rest as dropped, says so, and is
 // still a whole, readable file.
 TEST(Trace, ALimitCutsItShortAndSaysSo) {
@@ -172,8 +233,8 @@ TEST(Trace, ALimitCutsItShortAndSaysSo) {
   ASSERT_TRUE(t) << why;
   EXPECT_EQ(t->header["complete"], false);
   EXPECT_EQ(t->header["dropped_events"], result["trace"]["dropped_events"]);
-  // One 8 MiB chunk at most, over both workers.
-  EXPECT_LE(t->events.size() * sizeof(TraceEvent), size_t{8} << 20);
+  // One 8 MiB chunk of recorded events at most, over both workers.
+  EXPECT_LE(t->events.size() * sizeof(RecordedEvent), size_t{8} << 20);
   EXPECT_GT(t->events.size(), 0u);
   EXPECT_EQ(Hrad("solve cornell --trace " + trace_path + " --trace-max-mib -1").status, 2);
 }
