@@ -65,11 +65,13 @@ struct RecordedEvent {
   static constexpr int kStartBits = 56;
   static constexpr uint64_t kStartMask = (uint64_t{1} << kStartBits) - 1;
   static constexpr uint64_t kExtended = uint64_t{1} << 63;
-  // Records an event takes: 1, or 3 when extended.
+  // Records an event takes: 1, or 3 when extended. A one-record head is never 0 (kind 0 is
+  // extended), which marks a chunk's unused end.
   static int Records(const TraceEvent& e) {
+    const auto kind = static_cast<uint8_t>(e.kind);
     return e.start <= kStartMask && e.end - e.start < (uint64_t{1} << 32) &&
-                   e.mid - e.start < (uint64_t{1} << 32) && e.code < 8 &&
-                   static_cast<uint8_t>(e.kind) < 8 && e.reserved < 2
+                   e.mid - e.start < (uint64_t{1} << 32) && e.code < 8 && kind > 0 &&
+                   kind < 8 && e.reserved < 2
                ? 1
                : 3;
   }
@@ -103,7 +105,7 @@ class TraceBuffer {
     ++events_;
   }
   uint64_t dropped() const { return dropped_; }
-  size_t size() const { return events_; }  // events (a long wait's two records are one)
+  size_t size() const { return events_; }  // events (an extended one's three records are one)
   uint16_t worker() const { return worker_; }
   // Calls f(const TraceEvent&) for every event in the order recorded, worker set.
   template <typename F>
@@ -112,7 +114,7 @@ class TraceBuffer {
       const RecordedEvent* r = chunks_[c].get();
       const size_t n = c + 1 == chunks_.size() ? used_ : kChunk;
       for (size_t i = 0; i < n; ++i) {
-        if (r[i].head == 0) continue;  // a chunk's unused end (kind 0 is no event's)
+        if (r[i].head == 0) continue;  // a chunk's unused end (Records)
         TraceEvent e;
         if (r[i].head & RecordedEvent::kExtended) {
           std::memcpy(&e, static_cast<const void*>(r + i + 1), sizeof e);  // Room kept it here

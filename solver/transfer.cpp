@@ -44,8 +44,9 @@ double MissBound(int m) {
 // of sqrt(q (1 - q) / 16). On occluded-plates at the default epsilon, the links at the edge
 // of an umbra that the first look took as hidden (truly 3-8 % visible) carried 1-4
 // thresholds each, and over 24 visibility seeds the receiver's error had a deviation of
-// 0.4-1.5 % (up to 4.4 % off at order 3). With 0.1 it was 0.2-0.7 %, with 0.02 0.12-0.33 %
-// (at most 0.71 % off), for 37 % more rays on cornell and 5 % on office-room.
+// 0.2-1.5 % (up to 4.4 % off at order 3). With 0.02 (and kMaxClearRays) it is 0.08-0.39 %,
+// at most 0.91 % off, for 15 % more rays on cornell (3 % more time) and 2 % on office-room;
+// 0.05 left a seed 1.1 % off (README, "How noisy is an answer?").
 constexpr double kGatherNoise = 0.02;
 
 // The rays that hold a gather of `transport` (W, unoccluded) to kGatherNoise of the
