@@ -6,9 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <sys/stat.h>
 
 #include <nlohmann/json.hpp>
 
@@ -208,7 +208,10 @@ int RunAccuracy(const AccuracyArgs& a) {
   Options(a, a.orders[0], a.epsilons[0], /*measured=*/true);
 
   const Scene scene = LoadScene(a.scene);
-  if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
+  // Made with its parents, as sweep, regress and stress make theirs.
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec || !std::filesystem::is_directory(a.out))
     throw std::invalid_argument("--out: cannot create directory '" + a.out + "'");
   PendingOutputs outputs;
   int handle = -1;

@@ -91,11 +91,11 @@ TEST(AccuracyCommand, ExactSceneErrorFallsWithEpsilon) {
 // Other draws of the rays give other errors; seed 0's is the point's, the one reported
 // without seeds.
 TEST(AccuracyCommand, VisibilitySeedsGiveTheErrorsSpread) {
-  const fs::path one = FreshDir("seed0"), four = FreshDir("seeds4");
+  const fs::path one = FreshDir("seed0"), four = FreshDir("seeds4") / "made" / "with parents";
   const std::string args = "accuracy occluded-plates:occluder=strip --orders 3 --epsilons 1e-3 "
                            "--repetitions 1 -q --out ";
   const CommandRun a = Hrad(args + one.string());
-  const CommandRun b = Hrad(args + four.string() + " --visibility-seeds 4");
+  const CommandRun b = Hrad(args + "'" + four.string() + "' --visibility-seeds 4");
   ASSERT_EQ(a.status, 0) << a.output;
   ASSERT_EQ(b.status, 0) << b.output;
   const nlohmann::json p = ReadJson(four / "accuracy.json")["points"][0];
