@@ -248,6 +248,11 @@ int RunAccuracy(const AccuracyArgs& a) {
   for (int o : a.orders)
     for (double e : a.epsilons) points.push_back({o, e, {}, {}, {}, {}, {}});
   const int total = static_cast<int>(points.size()) * a.repetitions;
+  auto error_of = [&](const Sample& s) {
+    AccuracyError err = CompareSurfaces(s.surfaces, ref.surfaces);
+    if (k > 0) err.pointwise_l1 = PointwiseL1(s.points, ref.points);
+    return err;
+  };
   int done = 0;
   for (int rep = 0; rep < a.repetitions; ++rep)
     for (Point& p : points) {
@@ -256,17 +261,13 @@ int RunAccuracy(const AccuracyArgs& a) {
       p.walls.push_back(s.wall_seconds);
       p.loads.push_back(std::max(load_before, SampleMachine().load_average));
       if (rep == 0) {  // solves are deterministic: the answer and counters are the same
-        AccuracyError err = CompareSurfaces(s.surfaces, ref.surfaces);
-        if (k > 0) err.pointwise_l1 = PointwiseL1(s.points, ref.points);
+        const AccuracyError err = error_of(s);
         p.stats = s.stats;
         p.error = ToJson(err);
         p.seed_errors.push_back(err);
         for (int seed = 1; seed < a.visibility_seeds; ++seed) {  // untimed
-          const Sample other =
-              Solve(scene, Options(a, p.order, p.epsilon, /*measured=*/true, seed), k);
-          AccuracyError e = CompareSurfaces(other.surfaces, ref.surfaces);
-          if (k > 0) e.pointwise_l1 = PointwiseL1(other.points, ref.points);
-          p.seed_errors.push_back(e);
+          p.seed_errors.push_back(
+              error_of(Solve(scene, Options(a, p.order, p.epsilon, /*measured=*/true, seed), k)));
         }
       }
       ++done;
