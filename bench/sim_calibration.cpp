@@ -40,7 +40,19 @@ void Measure(std::vector<LockHold> holds, SimCalibration& c) {
     if (i == 0) continue;
     const LockHold& prev = holds[i - 1];
     if (h.lock_class != prev.lock_class || h.mutex != prev.mutex) continue;
-    if (h.mid > h.start && prev.end >= h.start && prev.end <= h.mid) gaps.push_back(h.mid - prev.end);
+    if (h.mid > h.start && prev.end >= h.start && prev.end <= h.mid) {
+      // The release that woke this waiter: the first on the mutex after its request, unless
+      // a waiter ahead of it was served since (then that one's release). Holders between
+      // that never waited barged in while it was waking.
+      uint64_t waking = prev.end;
+      for (size_t j = i; j-- > 0;) {
+        const LockHold& k = holds[j];
+        if (k.lock_class != h.lock_class || k.mutex != h.mutex || k.end < h.start) break;
+        waking = k.end;
+        if (k.mid > k.start) break;  // it waited: served ahead of this one
+      }
+      gaps.push_back(h.mid - waking);
+    }
     if (h.worker == prev.worker)
       same[h.lock_class] += static_cast<double>(h.hold), ++c.same_count[h.lock_class];
     else
@@ -52,6 +64,7 @@ void Measure(std::vector<LockHold> holds, SimCalibration& c) {
     if (c.same_count[k] >= 20 && c.other_count[k] >= 20 && c.other_hold[k] > c.same_hold[k])
       c.migration_cycles[k] = static_cast<uint64_t>(c.other_hold[k] - c.same_hold[k]);
     c.woke_count[k] = woke_n[k];
+    c.quiet_count[k] = quiet_n[k];
     c.after_wake[k] = woke_n[k] > 0 ? woke[k] / woke_n[k] : 0;
     c.after_quiet[k] = quiet_n[k] > 0 ? quiet[k] / quiet_n[k] : 0;
     if (woke_n[k] >= 20 && quiet_n[k] >= 20 && c.after_wake[k] > c.after_quiet[k])
@@ -68,8 +81,12 @@ void Measure(std::vector<LockHold> holds, SimCalibration& c) {
     if (g < 1'000'000) sum += static_cast<double>(g), ++kept;
   c.handoff_outliers = c.handoffs - kept;
   c.handoff_cycles = kept > 0 ? static_cast<uint64_t>(sum / kept) : 0;
-  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  std::sort(gaps.begin(), gaps.end());
   c.handoff_median_cycles = gaps[gaps.size() / 2];
+  if (kept < 20) return;
+  const int n = SimCalibration::kHandoffQuantiles;
+  for (int q = 0; q < n; ++q)
+    c.handoff_quantiles.push_back(gaps[static_cast<size_t>((q + 0.5) / n * static_cast<double>(kept))]);
 }
 
 // Every lock event's exclusive hold and the gap after it, worker by worker.
@@ -137,12 +154,16 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
 
 void CalibrateFor(const SimWorkload& w, SimCalibration& c) {
   c.shared_cycles = {};
+  c.release_cycles = {};
   if (w.traced_threads != 1) return;  // its costs already are those of a shared machine
   // A section's slow-down is its own scene's: another scene's sections are other work.
   if (c.scene != w.scene || c.patches != w.patches) return;
   for (int k = 0; k < kLockClasses; ++k)
     if (w.acquisitions[k] >= 20 && c.same_count[k] >= 20 && c.same_hold[k] > w.mean_hold[k])
       c.shared_cycles[k] = static_cast<uint64_t>(c.same_hold[k] - w.mean_hold[k]);
+  for (int k = 0; k < kLockClasses; ++k)
+    if (w.acquisitions[k] >= 20 && c.quiet_count[k] >= 20 && c.after_quiet[k] > w.mean_after[k])
+      c.release_cycles[k] = static_cast<uint64_t>(c.after_quiet[k] - w.mean_after[k]);
 }
 
 }  // namespace hrad

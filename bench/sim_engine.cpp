@@ -55,6 +55,14 @@ void SimEngine::Wait(int proc, int condition) {
   i.tag = condition;
   Add(proc, i);
 }
+void SimEngine::ReleaseAndWait(int proc, uint32_t mutex, LockClass c, int condition) {
+  Item i;
+  i.step = Step::kWait;
+  i.tag = condition;
+  i.release = true;
+  i.op.kind = SimOpKind::kRelease, i.op.mutex = mutex, i.op.lock_class = static_cast<uint8_t>(c);
+  Add(proc, i);
+}
 void SimEngine::Arrive(int proc, int barrier) {
   Item i;
   i.step = Step::kArrive;
@@ -64,11 +72,10 @@ void SimEngine::Arrive(int proc, int barrier) {
 
 void SimEngine::NotifyAll(int proc, int condition) {
   if (condition >= static_cast<int>(conditions_.size()) || conditions_[condition].empty()) return;
-  const uint64_t at = procs_[proc].now + machine_.handoff_cycles;
   for (int q : conditions_[condition]) {
     Proc& w = procs_[q];
     w.blocked = false;
-    const uint64_t wake = std::max(w.since, at);
+    const uint64_t wake = std::max(w.since, procs_[proc].now + Handoff());
     counts_.idle += wake - w.since;
     w.now = wake;
     Ready(q);
@@ -84,6 +91,16 @@ void SimEngine::NotifyAll(int proc, int condition) {
     i.op.mark = 1;  // counted as wake, not compute
     Add(proc, i);
   }
+}
+
+uint64_t SimEngine::Handoff() {
+  const std::vector<uint64_t>& q = machine_.handoff_quantiles;
+  if (q.empty()) return machine_.handoff_cycles;
+  uint64_t z = (draw_ += 0x9e3779b97f4a7c15ULL);  // SplitMix64
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return q[z % q.size()];
 }
 
 SimEngine::Mutex& SimEngine::MutexFor(uint32_t id) {
@@ -136,13 +153,21 @@ uint64_t SimEngine::DoRelease(int proc, const SimOp& op) {
   Mutex& m = MutexFor(op.mutex);
   if (m.owner != proc) throw std::logic_error("simulate: a release of a lock not held");
   m.owner = -1;
-  if (m.waiters.empty()) return 0;
+  const uint64_t released = p.now;
+  // On a shared machine every release costs the releaser its class's release cycles.
+  const uint64_t shared =
+      procs() > 1 && op.lock_class < kLockClasses ? machine_.release_cycles[op.lock_class] : 0;
+  if (shared > 0) {
+    counts_.migration[op.lock_class] += shared;
+    p.now += shared;
+  }
+  if (m.waiters.empty()) return shared;
   // Free now; the longest waiter tries again once woken (an arrival meanwhile barges in).
   const int q = m.waiters.front();
   m.waiters.pop_front();
   Proc& w = procs_[q];
   w.blocked = false;
-  const uint64_t at = std::max(w.since, p.now + machine_.handoff_cycles);
+  const uint64_t at = std::max(w.since, released + Handoff());
   counts_.lock_wait[op.lock_class] += at - w.since;
   w.now = at;
   Item again;
@@ -156,7 +181,7 @@ uint64_t SimEngine::DoRelease(int proc, const SimOp& op) {
   const uint64_t wake = op.lock_class < kLockClasses ? machine_.wake_cycles[op.lock_class] : 0;
   counts_.wake[op.lock_class] += wake;
   p.now += wake;
-  return wake;
+  return shared + wake;
 }
 
 void SimEngine::Advance(int proc, SimProtocol& protocol) {
@@ -220,7 +245,10 @@ void SimEngine::Advance(int proc, SimProtocol& protocol) {
       }
       case Step::kWait: {
         const int c = it.tag;
+        const bool release = it.release;
+        const SimOp op = it.op;
         p.program.pop_front();
+        if (release) DoRelease(proc, op);
         if (c >= static_cast<int>(conditions_.size())) conditions_.resize(c + 1);
         conditions_[c].push_back(proc);
         p.blocked = true;

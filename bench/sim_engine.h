@@ -8,9 +8,11 @@
 // in one bucket: compute, lock wait by class, idle (waiting for a task or at a barrier
 // inside the run), or the final barrier, so the buckets add up to P x the simulated time.
 // With a calibration, a critical section whose mutex was last held by another processor
-// starts later by its class's migration cycles, and a release (or notify) that wakes a
-// waiter costs the releaser its class's wake cycles (task manager's for a notify); each a
-// bucket of its own.
+// starts later by its class's migration cycles, every release on a shared machine costs the
+// releaser its class's release cycles, and a release (or notify) that wakes a waiter costs
+// the releaser its class's wake cycles (task manager's for a notify); each a bucket of its
+// own. The handoff is drawn from the calibration's measured distribution (a fixed seed: a
+// simulation repeats exactly), or is one constant.
 #pragma once
 
 #include <array>
@@ -36,8 +38,10 @@ struct SimCounts {
 
 // What the machine adds when work is shared (sim_workload.h's SimCalibration).
 struct SimMachine {
-  uint64_t handoff_cycles = 0;
+  uint64_t handoff_cycles = 0;           // when handoff_quantiles is empty
+  std::vector<uint64_t> handoff_quantiles;  // equally likely handoffs (SimCalibration's)
   std::array<uint64_t, kLockClasses> migration_cycles{};
+  std::array<uint64_t, kLockClasses> release_cycles{};  // every release, when P > 1
   std::array<uint64_t, kLockClasses> wake_cycles{};
   std::array<uint64_t, kLockClasses> shared_cycles{};  // every section, when P > 1
   uint64_t wakeup_cycles = 0;  // a barrier's waiters run this long after the last arrival
@@ -66,6 +70,10 @@ class SimEngine {
   void Release(int proc, uint32_t mutex, LockClass c);
   void Then(int proc, int tag, int64_t arg = 0);
   void Wait(int proc, int condition);
+  // Releases `mutex` and waits on `condition` in one step, as a condition variable does: a
+  // notify can come no sooner than the release (the release's own costs, release and wake
+  // cycles, are paid before the wait begins).
+  void ReleaseAndWait(int proc, uint32_t mutex, LockClass c, int condition);
   void Arrive(int proc, int barrier);
   // Wakes every processor waiting on `condition`.
   void NotifyAll(int proc, int condition);
@@ -83,6 +91,7 @@ class SimEngine {
     Step step = Step::kOp;
     bool receive = false;
     bool retry = false;  // kOp: a woken waiter's acquisition again
+    bool release = false;  // kWait: release op.mutex first (ReleaseAndWait)
     const SimOp* cur = nullptr;
     const SimOp* end = nullptr;
     SimOp op;
@@ -112,6 +121,8 @@ class SimEngine {
   // The cycles the release cost the releaser (waking a waiter).
   uint64_t DoRelease(int proc, const SimOp& op);
   Mutex& MutexFor(uint32_t id);
+  // One handoff: the constant, or a draw from the measured quantiles.
+  uint64_t Handoff();
   void Ready(int proc) { ready_.push({procs_[proc].now, proc}); }
 
   std::vector<Proc> procs_;
@@ -124,6 +135,7 @@ class SimEngine {
                       std::greater<>>
       ready_;
   SimCounts counts_;
+  uint64_t draw_ = 0x9e3779b97f4a7c15ULL;  // SplitMix64's state
 };
 
 }  // namespace hrad

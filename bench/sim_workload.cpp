@@ -473,16 +473,19 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
                 std::to_string(per_worker.size()) + " workers");
     // Every event checked, once, before anything indexes by its fields; the exclusive holds,
     // as the calibration measures them.
-    std::array<double, kLockClasses> held{};
+    std::array<double, kLockClasses> held{}, after{};
     for (size_t k = 0, at = 0; k < per_worker.size(); at += per_worker[k], ++k) {
       const TraceEvent* ev = trace.events.data() + at;
       for (size_t i = 0; i < per_worker[k]; ++i) Check(ev[i], at + i, w.patches);
-      ExclusiveHolds(ev, per_worker[k], [&](const TraceEvent& e, uint64_t hold, uint64_t) {
+      ExclusiveHolds(ev, per_worker[k], [&](const TraceEvent& e, uint64_t hold, uint64_t gap) {
         held[e.code] += static_cast<double>(hold), ++w.acquisitions[e.code];
+        after[e.code] += static_cast<double>(gap);
       });
     }
-    for (int k = 0; k < kLockClasses; ++k)
+    for (int k = 0; k < kLockClasses; ++k) {
       w.mean_hold[k] = w.acquisitions[k] > 0 ? held[k] / w.acquisitions[k] : 0;
+      w.mean_after[k] = w.acquisitions[k] > 0 ? after[k] / w.acquisitions[k] : 0;
+    }
     std::vector<std::vector<Piece>> pieces;
     SimOps element_line;
     uint64_t first = ~0ULL, last = 0;

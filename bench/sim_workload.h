@@ -76,6 +76,8 @@ struct SimWorkload {
   // Per lock class: mean exclusive hold (release less acquisition, less the sections nested
   // inside, waits cut out) and acquisitions in the trace.
   std::array<double, kLockClasses> mean_hold{};
+  // Per lock class: the mean gap after a release to the worker's next recorded step.
+  std::array<double, kLockClasses> mean_after{};
   std::array<int64_t, kLockClasses> acquisitions{};
 };
 

@@ -23,8 +23,7 @@ void EndOrWait(SimEngine& e, int p, bool over, int next) {
     e.Release(p, kProtocolLock, kTm);
     return;
   }
-  e.Release(p, kProtocolLock, kTm);
-  e.Wait(p, kWork);
+  e.ReleaseAndWait(p, kProtocolLock, kTm, kWork);
   e.Acquire(p, kProtocolLock, kTm);
   e.Then(p, next);
 }

@@ -28,9 +28,11 @@ const char* const kLeavesOut[] = {
     "refinement's top into 2P to 4P subtrees of unequal cost), the pool's lock is not "
     "modelled, culling rays are shared evenly (worker 0's ray generation and collection "
     "included), and a barrier's waiters all wake one constant latency after the last arrival",
-    "lock handoff and wake-up: one constant latency (handoff_cycles) for every contended "
-    "acquisition and every notify, and one constant cost to the releaser per class "
-    "(wake_cycles) for a release that wakes a waiter, measured on the calibration trace",
+    "lock handoff and wake-up: every contended acquisition and every notify waits a latency "
+    "drawn from the handoffs measured on the calibration trace (handoff_quantiles; "
+    "independent draws, where the machine's slow wakes may come in runs), and the releaser "
+    "pays one constant cost per class for a release that wakes a waiter (wake_cycles) and, "
+    "on a shared machine, for every release (release_cycles)",
     "sharing beyond locks: cache-line migration is charged only to critical sections (per "
     "lock class, when the mutex's last holder was another processor, at the cost measured on "
     "the calibration trace's thread count); work outside locks that slows when shared "
@@ -56,6 +58,7 @@ nlohmann::json CalibrationJson(const SimCalibration& c, bool handoff_given) {
         {"after_same", c.same_count[k]},
         {"after_other", c.other_count[k]},
         {"wake_cycles", c.wake_cycles[k]},
+        {"release_cycles", c.release_cycles[k]},
         {"gap_after_waking_release_cycles", c.after_wake[k]},
         {"gap_after_other_release_cycles", c.after_quiet[k]},
         {"waking_releases", c.woke_count[k]}};
@@ -64,6 +67,7 @@ nlohmann::json CalibrationJson(const SimCalibration& c, bool handoff_given) {
           {"scene", c.scene},
           {"handoff_cycles_measured", c.handoff_cycles},
           {"handoff_median_cycles", c.handoff_median_cycles},
+          {"handoff_quantiles", c.handoff_quantiles},
           {"handoffs_past_1ms", c.handoff_outliers},
           {"barrier_wakeup_cycles", c.wakeup_cycles},
           {"barrier_wakeups", c.wakeups},
@@ -99,8 +103,8 @@ CLI::App* AddSimulateCommand(CLI::App& app, SimulateArgs* a) {
                   "and per lock class cache-line migration, wake-up and (same scene only) "
                   "slow-down; default none");
   cmd->add_option("--handoff-cycles", a->handoff_cycles,
-                  "Cycles from a release or notify to the waiter running (default: the "
-                  "calibration's median)");
+                  "Cycles from a release or notify to the waiter running, one constant "
+                  "(default: drawn from the calibration's measured handoffs)");
   cmd->add_option("--json", a->json, "Write the results here")->required();
   cmd->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   return cmd;
@@ -147,13 +151,15 @@ int RunSimulateCommand(const SimulateArgs& a) {
     if (w->traced_threads > 1) {
       // Its pieces already cost what sharing made them cost: only the handoff (its waits
       // were cut out) is added.
-      cal.migration_cycles = {}, cal.wake_cycles = {}, cal.shared_cycles = {};
+      cal.migration_cycles = {}, cal.wake_cycles = {}, cal.shared_cycles = {}, cal.release_cycles = {};
       cal.from += " (handoff and barrier wake-up only: the trace's own costs include sharing)";
     }
   }
   SimMachine machine;
   machine.handoff_cycles = a.handoff_cycles >= 0 ? static_cast<uint64_t>(a.handoff_cycles)
                                                  : cal.handoff_cycles;
+  if (a.handoff_cycles < 0) machine.handoff_quantiles = cal.handoff_quantiles;
+  machine.release_cycles = cal.release_cycles;
   machine.migration_cycles = cal.migration_cycles;
   machine.wake_cycles = cal.wake_cycles;
   machine.shared_cycles = cal.shared_cycles;
@@ -255,6 +261,7 @@ int RunSimulateCommand(const SimulateArgs& a) {
       {"queue", w->queue},
       {"model",
        {{"handoff_cycles", machine.handoff_cycles},
+        {"handoff", machine.handoff_quantiles.empty() ? "constant" : "drawn from the calibration's quantiles"},
         {"calibration", CalibrationJson(cal, a.handoff_cycles >= 0)},
         {"serial_seconds", static_cast<double>(w->serial_cycles) / hz},
         {"section_cycles", w->section_cycles},

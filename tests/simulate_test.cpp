@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "bench/sim_calibration.h"
+#include "bench/sim_engine.h"
 #include "bench/sim_workload.h"
 #include "bench/simulate.h"
 #include "bench/trace_file.h"
@@ -308,6 +309,147 @@ TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
   EXPECT_GT(shared.cycles, plain.cycles);
   ExpectAddsUp(w, shared);
   EXPECT_EQ(Simulate(w, 1, machine).counts.migration[k], 0u);  // one processor: never
+}
+
+// Two workers on one mutex. Worker 0 holds it 100 cycles; worker 1 asks 50 cycles in and
+// takes it 200 cycles after the release, except one round in five, where worker 0 takes it
+// again (never waiting) while worker 1 is still waking and worker 1 holds it 5,000 cycles after
+// the release that woke it. The handoff is measured from that release, not from the
+// barger's: a mean of 1,160 (from the last release before the acquisition it was 1,100), and
+// its quantiles keep the slow mode.
+TEST(SimulateCalibration, MeasuresTheHandoffFromTheWakingReleaseWithItsSlowMode) {
+  std::vector<TraceEvent> w0, w1;
+  const uint8_t list = static_cast<uint8_t>(LockClass::kSortedList);
+  uint64_t t = 1'000'000;
+  for (int i = 0; i < 200; ++i) {
+    w0.push_back(MakeTraceEvent(TraceKind::kLock, list, t, t, t + 100, 5));
+    const bool slow = i % 5 == 0;
+    if (slow) w0.push_back(MakeTraceEvent(TraceKind::kLock, list, t + 300, t + 300, t + 400, 5));
+    const uint64_t got = t + 100 + (slow ? 5000 : 200);
+    TraceEvent e = MakeTraceEvent(TraceKind::kLock, list, t + 50, got, got + 100, 5);
+    e.worker = 1;
+    w1.push_back(e);
+    t = got + 1100;
+  }
+  Trace tr;
+  tr.events = w0;
+  tr.events.insert(tr.events.end(), w1.begin(), w1.end());
+  tr.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}}};
+  std::string why;
+  const std::optional<SimCalibration> c = Calibrate(tr, &why);
+  ASSERT_TRUE(c) << why;
+  EXPECT_EQ(c->handoffs, 200);
+  EXPECT_EQ(c->handoff_cycles, 1160u);
+  EXPECT_EQ(c->handoff_median_cycles, 200u);
+  const std::vector<uint64_t>& q = c->handoff_quantiles;
+  ASSERT_EQ(q.size(), static_cast<size_t>(SimCalibration::kHandoffQuantiles));
+  EXPECT_EQ(q.front(), 200u);
+  EXPECT_EQ(q.back(), 5000u);
+  double mean = 0;
+  for (uint64_t x : q) mean += static_cast<double>(x) / static_cast<double>(q.size());
+  EXPECT_NEAR(mean, 1160, 0.02 * 1160);
+
+  // Drawn from, the waits are not the constant mean's, and a simulation repeats exactly.
+  Synthetic s;
+  std::vector<Task> tasks = Equal(64, 100'000);
+  for (Task& task : tasks) task.lock = LockClass::kSortedList, task.mutex = 3, task.share = 0.5;
+  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, tasks);
+  const SimWorkload w = Workload(s.Make(0, "naive"));
+  SimMachine constant, drawn;
+  constant.handoff_cycles = 1160;
+  drawn.handoff_quantiles = q;
+  const SimResult a = Simulate(w, 2, drawn), b = Simulate(w, 2, drawn), k = Simulate(w, 2, constant);
+  const int list_k = static_cast<int>(LockClass::kSortedList);
+  EXPECT_EQ(a.cycles, b.cycles);
+  EXPECT_EQ(a.counts.lock_wait[list_k], b.counts.lock_wait[list_k]);
+  ASSERT_GT(a.counts.contended[list_k], 100u);
+  EXPECT_NE(a.counts.lock_wait[list_k], k.counts.lock_wait[list_k]);
+  ExpectAddsUp(w, a);
+}
+
+// A release that costs 700 cycles more on the 2-worker calibration trace than on the
+// workload's 1-thread trace: every release on two processors or more is charged that, in
+// the sharing bucket, and none on one.
+TEST(SimulateCalibration, ChargesWhatAReleaseCostsMoreWhenShared) {
+  Synthetic s;
+  std::vector<Task> tasks = Equal(64, 100'000);
+  for (Task& task : tasks) task.lock = LockClass::kSortedList, task.mutex = 3, task.share = 0.1;
+  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, tasks);
+  const SimWorkload w = Workload(s.Make(0, "naive"));
+  const int k = static_cast<int>(LockClass::kSortedList);
+  ASSERT_EQ(w.acquisitions[k], 640);
+  std::vector<TraceEvent> w0, w1;
+  uint64_t t = 1'000'000;
+  for (int i = 0; i < 100; ++i) {
+    std::vector<TraceEvent>& mine = i % 2 == 0 ? w0 : w1;
+    TraceEvent lock = MakeTraceEvent(TraceKind::kLock, static_cast<uint8_t>(k), t, t, t + 100, 3);
+    const uint64_t after = t + 100 + static_cast<uint64_t>(std::llround(w.mean_after[k])) + 700;
+    TraceEvent next = MakeTraceEvent(TraceKind::kTransfer, 0, after, after, t + 2000, 1, 2);
+    lock.worker = next.worker = static_cast<uint16_t>(i % 2);
+    mine.push_back(lock);
+    mine.push_back(next);
+    t += 2000;
+  }
+  Trace tr;
+  tr.events = w0;
+  tr.events.insert(tr.events.end(), w1.begin(), w1.end());
+  tr.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}},
+               {"scene", "synthetic"}, {"patches", 1000}};
+  std::string why;
+  std::optional<SimCalibration> c = Calibrate(tr, &why);
+  ASSERT_TRUE(c) << why;
+  CalibrateFor(w, *c);
+  EXPECT_EQ(c->release_cycles[k], 700u);
+  SimMachine machine;
+  machine.release_cycles = c->release_cycles;
+  const SimResult two = Simulate(w, 2, machine), plain = Simulate(w, 2, {});
+  EXPECT_EQ(two.counts.migration[k], 700u * 640u);
+  EXPECT_GT(two.cycles, plain.cycles);
+  ExpectAddsUp(w, two);
+  EXPECT_EQ(Simulate(w, 1, machine).counts.migration[k], 0u);
+  // Another scene's calibration: its sections are other work, nothing is charged.
+  c->scene = "elsewhere";
+  CalibrateFor(w, *c);
+  EXPECT_EQ(c->release_cycles[k], 0u);
+}
+
+// A worker leaving the protocol lock to wait for work does both in one step, as a condition
+// variable does. Worker 0 releases at 10 and waits; worker 1 takes the lock at 15 and
+// notifies. With the release costing 100 cycles on a shared machine, a release and a wait as
+// two steps would put the wait at 110, after the notify: worker 0 would wait for ever (the
+// naive emitter level on office-floor did, with the measured release cycles).
+TEST(SimulateEngine, ReleasingAndWaitingIsOneStep) {
+  struct Protocol : SimProtocol {
+    void Start(SimEngine& e, int p) override {
+      if (p == 0) {
+        e.Acquire(p, 1, LockClass::kTaskManager);
+        e.Compute(p, 10);
+        e.Then(p, 1);
+      } else {
+        e.Compute(p, 15);
+        e.Acquire(p, 1, LockClass::kTaskManager);
+        e.Then(p, 2);
+      }
+    }
+    void Call(SimEngine& e, int p, int tag, int64_t) override {
+      if (tag == 1) {
+        e.ReleaseAndWait(p, 1, LockClass::kTaskManager, 0);
+        e.Then(p, 3);
+      } else if (tag == 2) {
+        e.NotifyAll(p, 0);
+        e.Release(p, 1, LockClass::kTaskManager);
+      } else {
+        woken_at = e.now(p);
+      }
+    }
+    uint64_t woken_at = 0;
+  } protocol;
+  SimMachine machine;
+  machine.handoff_cycles = 5;
+  machine.release_cycles[static_cast<int>(LockClass::kTaskManager)] = 100;
+  SimEngine engine(2, machine, false);
+  EXPECT_NO_THROW(engine.Run(protocol));
+  EXPECT_EQ(protocol.woken_at, 110u);  // the notify (at 15) finds it waiting since its release
 }
 
 void WriteTraceFile(const Trace& t, const fs::path& path) {
