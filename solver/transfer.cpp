@@ -281,7 +281,15 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   // oracle, and for visibility the clear share of a few jittered rays (an unbiased
   // estimate; aligned nodes are not), the same for every node.
   if (whole_transport + err_emitter <= kQuickShare * threshold_) {
-    const double clear = s_.effects_.visibility ? ClearShare(emitter, ps, 8, 0x3b) : 1.0;
+    // At order 1 the emitter's light is constant over the element (its detail a quick link
+    // bounds), so the kernel alone weighs the rays and the blocked share is unbiased. At
+    // higher orders the light varies over the element and weighs them: the ratio, whose
+    // O(1 / n) bias remains there (the furnished box at epsilon 1: -8.4 / -6.2 % at orders
+    // 2 / 3); the same blocked share weighed by the light moved the fixed-mesh office's
+    // small faces 5-10 % with the shooting order, and by the kernel alone it lost accuracy
+    // on the Cornell box (order 3, epsilon 1e-4, over 8 seeds: L1 0.158 -> 0.206 %).
+    const Share share = ps.le->count() == 1 ? Share::kBlocked : Share::kRatio;
+    const double clear = s_.effects_.visibility ? ClearShare(emitter, ps, 8, 0x3b, share) : 1.0;
     if (clear == 0) return false;
     double vis[kMaxPoints];
     std::fill(vis, vis + ps.P, clear);

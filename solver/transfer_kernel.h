@@ -211,8 +211,15 @@ class TransferKernel {
   // where its subtree (or a lazy copy's source) knows it: what a ray sampled there carries.
   double EmitterWeight(const PairSamples& ps, double s, double t) const;
   // The kernel-weighted clear share of `rays` (at most kMaxClearRays) jittered segments
-  // between the two elements; `salt` makes independent sets.
-  double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt) const;
+  // between the two elements; `salt` makes independent sets. The share is the clear rays'
+  // weight (the kernel times the emitter's light) over all the rays' (a ratio, biased by
+  // O(1 / rays)), or with `Share::kBlocked` one less the blocked rays' mean kernel over the
+  // node rule's (unbiased; the quick links', whose errors only matter summed).
+  enum class Share { kRatio, kBlocked };
+  double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt,
+                    Share share = Share::kRatio) const;
+  // The node rule's mean of the kernel over the pair: what the rays' mean kernel estimates.
+  double RuleKernel(const PairSamples& ps) const;
   // What the jittered estimates' hashes take of the emitter's shot: draw k at the emitter's
   // k-th shot (k from 0) with fresh draws (SolveOptions::fresh_visibility), draw 0 at every
   // shot with frozen ones. Draw 0 adds nothing to the hash, so an emitter's first shot casts

@@ -222,8 +222,15 @@ double TransferKernel::EmitterWeight(const PairSamples& ps, double s, double t) 
   return std::max(db, 0.0) / std::sqrt(ElementFrame(*ps.ge, *leaf).area);
 }
 
+double TransferKernel::RuleKernel(const PairSamples& ps) const {
+  double g = 0;
+  for (int q = 0; q < ps.Q; ++q)
+    for (int p = 0; p < ps.P; ++p) g += ps.te->points[q].w * tr_.points[p].w * ps.g[p * ps.Q + q];
+  return g;
+}
+
 double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
-                                  uint64_t salt) const {
+                                  uint64_t salt, Share share) const {
   HRAD_CHECK(kRays >= 1 && kRays <= kMaxClearRays);
   const PatchGeometry& ge = *ps.ge;
   uint64_t h =
@@ -277,6 +284,19 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
     }
   }
   if (facing == 0) return 1.0;  // no facing sample pair: the analytic part decides
+  if (share == Share::kBlocked && total_g > 0 && clear_g > 0 && clear_g < total_g) {
+    // The ratio's own total is a sample too: E[clear / total] is not the clear share, and
+    // next to a contact, where the nearest pairs carry the transport and few rays reach them,
+    // it is low on every link (the furnished box of reflectance 0.9 lost 9 % at epsilon 1,
+    // 165,644 of its 165,650 links quick; 0.3 % at the default epsilon). Against the node
+    // rule's mean kernel the blocked rays' mean kernel is unbiased: its noise only from the
+    // blocked rays, and the sum over many links, which is all that matters for links this
+    // small, without the bias. By the kernel alone: for an emitter whose light is constant
+    // over the element (order 1; see the quick links in transfer.cpp). All clear or all
+    // blocked stay 1 and 0.
+    const double rule = RuleKernel(ps);
+    if (rule > 0) return std::clamp(1.0 - (total_g - clear_g) / (kRays * rule), 0.0, 1.0);
+  }
   if (!(total > 0)) total = total_g, clear = clear_g;
   return clear == total ? 1.0 : clear / total;
 }

@@ -119,6 +119,8 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
 // 2026-12-24, the worst channel: frozen -21.5 / -19.8 / -17.9 % at orders 1-3 (over twelve
 // seeds of the hash, order 1 ranged -19.5 to +3.4 %), fresh -9.8 / -8.4 / -6.2 %; the lamp's
 // first shot, which carries most of the light, casts draw 0 either way, so its noise stays.
+// Since the quick links' share is unbiased at order 1 (QuickLinks.TheirVisibilityLoses...):
+// at order 1 frozen -5.0 %, fresh -0.003 % (2026-12-25).
 // At the default epsilon (convergence 0.999) the balance, worst channel: frozen +0.33 /
 // +0.38 / +0.64 % gained, fresh -0.05 / -0.01 / +0.13 % (order 3, 10 s, not run here).
 TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
@@ -140,6 +142,25 @@ TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
     const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
     EXPECT_LE(Gain(r.energy), 1e-4) << "default epsilon, order " << order;
     EXPECT_GE(Loss(r.energy), -0.01) << "default epsilon, order " << order;
+  }
+}
+
+// A quick link's clear share from its 8 rays was the clear rays' kernel-weighted sum over all
+// the rays' (a ratio, biased by O(1 / n): next to a contact the nearest pairs carry the
+// transport and few rays reach them). Over the 165,644 quick links of the furnished box at
+// epsilon 1 that bias had one sign: it lost 9.8 % of the emitted power at order 1 (worst
+// channel, convergence 0.99), and 2.7 % at reflectance 0.99 and the default epsilon. At order
+// 1 the blocked rays' mean kernel against the node rule's is unbiased: measured -0.003 %
+// (2026-12-25). Orders 2 and 3 keep the ratio (transfer.cpp says why).
+TEST(QuickLinks, TheirVisibilityLosesNoEnergyInTheFurnishedBoxAtOrderOne) {
+  for (int order = 1; order <= 1; ++order) {
+    SolveOptions o;
+    o.order = order;
+    o.epsilon = 1;
+    o.convergence = 0.99;
+    const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
+    testing::ExpectNoEnergyGained(r.energy, "epsilon 1, order " + std::to_string(order));
+    EXPECT_GE(Loss(r.energy), -1e-3) << "epsilon 1, order " << order;
   }
 }
 
