@@ -157,6 +157,17 @@ std::vector<Task> Equal(int n, uint64_t cycles, int first_receiver = 100) {
   return v;
 }
 
+// A naive-list trace: `shots` shots of 64 equal tasks, each ending in a sorted-list section
+// of `share` of it; simulated with the sorted list `queue` ("": the trace's).
+SimWorkload SortedListWorkload(uint64_t cycles, double share, int shots,
+                               const std::string& queue = "") {
+  Synthetic s;
+  std::vector<Task> tasks = Equal(64, cycles);
+  for (Task& t : tasks) t.lock = LockClass::kSortedList, t.mutex = 3, t.share = share;
+  for (int shot = 0; shot < shots; ++shot) s.Shot(shot, tasks);
+  return Workload(s.Make(0, "naive"), queue);
+}
+
 TEST(SimulateSynthetic, IndependentEqualTasksScaleToP) {
   Synthetic s;
   for (int shot = 0; shot < 50; ++shot) s.Shot(shot, Equal(64, 1'000'000));
@@ -206,15 +217,11 @@ TEST(SimulateSynthetic, ASerialSetUpGivesAmdahlsBound) {
 
 TEST(SimulateSynthetic, ASortedListShareSaturatesAtItsInverse) {
   // Naive sorted list: every receiver update under one lock, here a tenth of each task.
-  Synthetic s;
-  std::vector<Task> tasks = Equal(64, 1'000'000);
-  for (Task& t : tasks) t.lock = LockClass::kSortedList, t.mutex = 3, t.share = 0.1;
-  for (int shot = 0; shot < 40; ++shot) s.Shot(shot, tasks);
-  const SimWorkload w = Workload(s.Make(0, "naive"));
+  const SimWorkload w = SortedListWorkload(1'000'000, 0.1, 40);
   for (int p : {2, 4}) EXPECT_GE(SpeedUp(w, p), 0.97 * p) << p;  // far below saturation
   for (int p : {16, 32, 64}) EXPECT_NEAR(SpeedUp(w, p), 10.0, 0.2) << p;  // the lock's bound
   // The same trace with the optimized list (no lock): the sections go, and it scales.
-  const SimWorkload optimized = Workload(s.Make(0, "naive"), "optimized");
+  const SimWorkload optimized = SortedListWorkload(1'000'000, 0.1, 40, "optimized");
   EXPECT_EQ(optimized.sorted_list_sections_dropped, 40 * 64);
   EXPECT_NEAR(SpeedUp(optimized, 32), 32, 0.32);
 }
@@ -243,6 +250,15 @@ TEST(SimulateSynthetic, ElementLevelSharesEachShot) {
   EXPECT_GT(SpeedUp(wb, 8), 6.0);
 }
 
+// A calibration trace of two workers' events, whole.
+Trace TwoWorkers(const std::vector<TraceEvent>& w0, const std::vector<TraceEvent>& w1) {
+  Trace t;
+  t.events = w0;
+  t.events.insert(t.events.end(), w1.begin(), w1.end());
+  t.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}}};
+  return t;
+}
+
 // Two workers taking one mutex in turns, a section after the other's costing 300 cycles more
 // than after one's own, every other acquisition waiting 50 cycles past the release: the
 // calibration measures both, and the simulator charges the migration where holders change.
@@ -262,10 +278,7 @@ TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
     t = mid + hold;
     last = worker;
   }
-  Trace tr;
-  tr.events = w0;
-  tr.events.insert(tr.events.end(), w1.begin(), w1.end());
-  tr.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}}};
+  Trace tr = TwoWorkers(w0, w1);
   std::string why;
   const std::optional<SimCalibration> c = Calibrate(tr, &why);
   ASSERT_TRUE(c) << why;
@@ -275,7 +288,6 @@ TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
   EXPECT_EQ(c->other_count[k], 99);
   // Barrier wake-ups: worker 0 waits [t, t + 4000), worker 1 passes [t + 1000, t + 1010):
   // worker 0 ran 3000 cycles after the arrival that let it go.
-  Trace bar;
   std::vector<TraceEvent> b0, b1;
   for (int i = 0; i < 25; ++i) {
     const uint64_t at = 10'000'000 + 100'000 * static_cast<uint64_t>(i);
@@ -284,9 +296,7 @@ TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
     pass.worker = 1;
     b1.push_back(pass);
   }
-  bar.events = b0;
-  bar.events.insert(bar.events.end(), b1.begin(), b1.end());
-  bar.header = {{"complete", true}, {"events_per_worker", {b0.size(), b1.size()}}};
+  const Trace bar = TwoWorkers(b0, b1);
   const std::optional<SimCalibration> cb = Calibrate(bar, &why);
   ASSERT_TRUE(cb) << why;
   EXPECT_EQ(cb->wakeup_cycles, 3000u);
@@ -297,11 +307,7 @@ TEST(SimulateCalibration, MeasuresHandoffAndMigration) {
 
   // Charged where the holder changes: a sorted-list share of every task costs more on two
   // processors with a migration than without, and the buckets still add up.
-  Synthetic s;
-  std::vector<Task> tasks = Equal(64, 100'000);
-  for (Task& task : tasks) task.lock = LockClass::kSortedList, task.mutex = 3, task.share = 0.2;
-  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, tasks);
-  const SimWorkload w = Workload(s.Make(0, "naive"));
+  const SimWorkload w = SortedListWorkload(100'000, 0.2, 10);
   SimMachine machine;
   machine.migration_cycles[k] = 10'000;
   const SimResult plain = Simulate(w, 2, {}), shared = Simulate(w, 2, machine);
@@ -331,10 +337,7 @@ TEST(SimulateCalibration, MeasuresTheHandoffFromTheWakingReleaseWithItsSlowMode)
     w1.push_back(e);
     t = got + 1100;
   }
-  Trace tr;
-  tr.events = w0;
-  tr.events.insert(tr.events.end(), w1.begin(), w1.end());
-  tr.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}}};
+  Trace tr = TwoWorkers(w0, w1);
   std::string why;
   const std::optional<SimCalibration> c = Calibrate(tr, &why);
   ASSERT_TRUE(c) << why;
@@ -350,11 +353,7 @@ TEST(SimulateCalibration, MeasuresTheHandoffFromTheWakingReleaseWithItsSlowMode)
   EXPECT_NEAR(mean, 1160, 0.02 * 1160);
 
   // Drawn from, the waits are not the constant mean's, and a simulation repeats exactly.
-  Synthetic s;
-  std::vector<Task> tasks = Equal(64, 100'000);
-  for (Task& task : tasks) task.lock = LockClass::kSortedList, task.mutex = 3, task.share = 0.5;
-  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, tasks);
-  const SimWorkload w = Workload(s.Make(0, "naive"));
+  const SimWorkload w = SortedListWorkload(100'000, 0.5, 10);
   SimMachine constant, drawn;
   constant.handoff_cycles = 1160;
   drawn.handoff_quantiles = q;
@@ -371,11 +370,7 @@ TEST(SimulateCalibration, MeasuresTheHandoffFromTheWakingReleaseWithItsSlowMode)
 // workload's 1-thread trace: every release on two processors or more is charged that, in
 // the sharing bucket, and none on one.
 TEST(SimulateCalibration, ChargesWhatAReleaseCostsMoreWhenShared) {
-  Synthetic s;
-  std::vector<Task> tasks = Equal(64, 100'000);
-  for (Task& task : tasks) task.lock = LockClass::kSortedList, task.mutex = 3, task.share = 0.1;
-  for (int shot = 0; shot < 10; ++shot) s.Shot(shot, tasks);
-  const SimWorkload w = Workload(s.Make(0, "naive"));
+  const SimWorkload w = SortedListWorkload(100'000, 0.1, 10);
   const int k = static_cast<int>(LockClass::kSortedList);
   ASSERT_EQ(w.acquisitions[k], 640);
   std::vector<TraceEvent> w0, w1;
@@ -390,11 +385,9 @@ TEST(SimulateCalibration, ChargesWhatAReleaseCostsMoreWhenShared) {
     mine.push_back(next);
     t += 2000;
   }
-  Trace tr;
-  tr.events = w0;
-  tr.events.insert(tr.events.end(), w1.begin(), w1.end());
-  tr.header = {{"complete", true}, {"events_per_worker", {w0.size(), w1.size()}},
-               {"scene", "synthetic"}, {"patches", 1000}};
+  Trace tr = TwoWorkers(w0, w1);
+  tr.header["scene"] = "synthetic";
+  tr.header["patches"] = 1000;
   std::string why;
   std::optional<SimCalibration> c = Calibrate(tr, &why);
   ASSERT_TRUE(c) << why;
