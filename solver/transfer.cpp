@@ -278,8 +278,8 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
       return Split(emitter, ps, can_r, can_e, vu, err_emitter, siblings, Side::kReceiver);
   }
   // A link whose whole transport is a small share of the threshold needs no closer look: no
-  // oracle, and for visibility the clear share of a few jittered rays (an unbiased
-  // estimate; aligned nodes are not), the same for every node.
+  // oracle, and for visibility the clear share of a few jittered rays (aligned nodes would
+  // be biased by their alignment), the same for every node.
   if (whole_transport + err_emitter <= kQuickShare * threshold_) {
     // At order 1 the emitter's light is constant over the element (its detail a quick link
     // bounds), so the kernel alone weighs the rays and the blocked share is unbiased. At
