@@ -29,8 +29,8 @@ SweepProgress::SweepProgress(const SweepPlan& plan, std::vector<int> pending, bo
       quiet_(quiet),
       tty_(isatty(fileno(out))),
       out_(out),
-      heartbeat_(heartbeat),
       total_(int(pending_.size())),
+      heartbeat_(heartbeat),
       sum_by_setting_(plan.settings.size(), 0.0),
       count_by_setting_(plan.settings.size(), 0) {}
 
