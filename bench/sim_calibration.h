@@ -33,8 +33,9 @@ struct SimCalibration {
   // The handoffs' distribution as kHandoffQuantiles quantiles (at (i + 0.5) / n), gaps past
   // 1 ms left out; empty with fewer than 20. A barging worker takes the lock while the woken
   // one is still waking: with one mean latency the model makes the slow wakes fast and the
-  // barging rare (office-floor, naive list, 2 threads: the mean 9,200 cycles, the median 2,400,
-  // a fifth of the wakes past 16,000).
+  // barging rare (office-floor, naive list, 2 threads: the median 2,289 cycles, the mean
+  // 2,961; recorded beside a background compile, the median 2,373, the mean 9,049, a fifth
+  // of the wakes past 16,000).
   static constexpr int kHandoffQuantiles = 256;
   std::vector<uint64_t> handoff_quantiles;
   // A waiter woken by another worker's arrival (a barrier): from the arrival that let it go
@@ -52,9 +53,9 @@ struct SimCalibration {
   std::array<uint64_t, kLockClasses> shared_cycles{};
   // Set the same way: every release of the class costs the releaser this much more when the
   // machine is shared, the mean gap after a release that woke nobody on the calibration
-  // trace less the workload's own mean gap after a release (office-floor's naive list: 2,095
-  // cycles on 2 threads, 397 on 1: the list's lines fetched back after the other core took
-  // them, outside the section).
+  // trace less the workload's own mean gap after a release (office-floor's naive list: 230
+  // cycles; recorded beside a background compile, 2,095 on 2 threads against 397 on 1: the
+  // list's lines fetched back after the other core took them, outside the section).
   std::array<uint64_t, kLockClasses> release_cycles{};
   std::array<double, kLockClasses> after_wake{}, after_quiet{};
   std::array<int64_t, kLockClasses> woke_count{}, quiet_count{};

@@ -49,17 +49,10 @@ void SimEngine::Then(int proc, int tag, int64_t arg) {
   i.tag = tag, i.arg = arg;
   Add(proc, i);
 }
-void SimEngine::Wait(int proc, int condition) {
-  Item i;
-  i.step = Step::kWait;
-  i.tag = condition;
-  Add(proc, i);
-}
 void SimEngine::ReleaseAndWait(int proc, uint32_t mutex, LockClass c, int condition) {
   Item i;
   i.step = Step::kWait;
   i.tag = condition;
-  i.release = true;
   i.op.kind = SimOpKind::kRelease, i.op.mutex = mutex, i.op.lock_class = static_cast<uint8_t>(c);
   Add(proc, i);
 }
@@ -245,10 +238,9 @@ void SimEngine::Advance(int proc, SimProtocol& protocol) {
       }
       case Step::kWait: {
         const int c = it.tag;
-        const bool release = it.release;
-        const SimOp op = it.op;
+        const SimOp op = it.op;  // the mutex released as the wait begins
         p.program.pop_front();
-        if (release) DoRelease(proc, op);
+        DoRelease(proc, op);
         if (c >= static_cast<int>(conditions_.size())) conditions_.resize(c + 1);
         conditions_[c].push_back(proc);
         p.blocked = true;

@@ -69,7 +69,6 @@ class SimEngine {
   void Acquire(int proc, uint32_t mutex, LockClass c);
   void Release(int proc, uint32_t mutex, LockClass c);
   void Then(int proc, int tag, int64_t arg = 0);
-  void Wait(int proc, int condition);
   // Releases `mutex` and waits on `condition` in one step, as a condition variable does: a
   // notify can come no sooner than the release (the release's own costs, release and wake
   // cycles, are paid before the wait begins).
@@ -91,7 +90,6 @@ class SimEngine {
     Step step = Step::kOp;
     bool receive = false;
     bool retry = false;  // kOp: a woken waiter's acquisition again
-    bool release = false;  // kWait: release op.mutex first (ReleaseAndWait)
     const SimOp* cur = nullptr;
     const SimOp* end = nullptr;
     SimOp op;

@@ -151,7 +151,8 @@ int RunSimulateCommand(const SimulateArgs& a) {
     if (w->traced_threads > 1) {
       // Its pieces already cost what sharing made them cost: only the handoff (its waits
       // were cut out) is added.
-      cal.migration_cycles = {}, cal.wake_cycles = {}, cal.shared_cycles = {}, cal.release_cycles = {};
+      cal.migration_cycles = {}, cal.wake_cycles = {}, cal.shared_cycles = {};
+      cal.release_cycles = {};
       cal.from += " (handoff and barrier wake-up only: the trace's own costs include sharing)";
     }
   }
@@ -261,7 +262,8 @@ int RunSimulateCommand(const SimulateArgs& a) {
       {"queue", w->queue},
       {"model",
        {{"handoff_cycles", machine.handoff_cycles},
-        {"handoff", machine.handoff_quantiles.empty() ? "constant" : "drawn from the calibration's quantiles"},
+        {"handoff", machine.handoff_quantiles.empty() ? "constant"
+                                                      : "drawn from the calibration's quantiles"},
         {"calibration", CalibrationJson(cal, a.handoff_cycles >= 0)},
         {"serial_seconds", static_cast<double>(w->serial_cycles) / hz},
         {"section_cycles", w->section_cycles},
