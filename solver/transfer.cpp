@@ -283,12 +283,15 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   if (whole_transport + err_emitter <= kQuickShare * threshold_) {
     // At order 1 the emitter's light is constant over the element (its detail a quick link
     // bounds), so the kernel alone weighs the rays and the blocked share is unbiased. At
-    // higher orders the light varies over the element and weighs them: the ratio, whose
-    // O(1 / n) bias remains there (the furnished box at epsilon 1: -8.4 / -6.2 % at orders
-    // 2 / 3); the same blocked share weighed by the light moved the fixed-mesh office's
-    // small faces 5-10 % with the shooting order, and by the kernel alone it lost accuracy
-    // on the Cornell box (order 3, epsilon 1e-4, over 8 seeds: L1 0.158 -> 0.206 %).
-    const Share share = ps.le->count() == 1 ? Share::kBlocked : Share::kRatio;
+    // higher orders the light varies over the element and weighs them too; the ratio that
+    // weighing makes is biased by O(1 / n), one sign next to contacts (the furnished box at
+    // epsilon 1 lost 11.0 / 9.3 % at orders 2 / 3, 0.30 / 0.18 % at the default epsilon), so
+    // its bias is estimated on the kernel-weighted ratio of the same rays and taken off
+    // (Share::kCorrected; 0.000 % then). Tried before and measured: the blocked share
+    // weighed by the light moved the fixed-mesh office's small faces 5-10 % with the
+    // shooting order; by the kernel alone it lost accuracy on the Cornell box (order 3,
+    // epsilon 1e-4, 8 seeds: L1 0.158 -> 0.206 %; corrected: 0.155 %).
+    const Share share = ps.le->count() == 1 ? Share::kBlocked : Share::kCorrected;
     const double clear = s_.effects_.visibility ? ClearShare(emitter, ps, 8, 0x3b, share) : 1.0;
     if (clear == 0) return false;
     double vis[kMaxPoints];

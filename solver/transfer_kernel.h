@@ -214,8 +214,10 @@ class TransferKernel {
   // between the two elements; `salt` makes independent sets. The share is the clear rays'
   // weight (the kernel times the emitter's light) over all the rays' (a ratio, biased by
   // O(1 / rays)), or with `Share::kBlocked` one less the blocked rays' mean kernel over the
-  // node rule's (unbiased; the quick links', whose errors only matter summed).
-  enum class Share { kRatio, kBlocked };
+  // node rule's (unbiased; the quick links' at order 1, whose errors only matter summed), or
+  // with `Share::kCorrected` the ratio less the bias the kernel-weighted ratio of the same
+  // rays shows against that unbiased share (the quick links' at orders 2 and 3).
+  enum class Share { kRatio, kBlocked, kCorrected };
   double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt,
                     Share share = Share::kRatio) const;
   // The node rule's mean of the kernel over the pair: what the rays' mean kernel estimates.

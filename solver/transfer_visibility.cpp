@@ -284,18 +284,27 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
     }
   }
   if (facing == 0) return 1.0;  // no facing sample pair: the analytic part decides
-  if (share == Share::kBlocked && total_g > 0 && clear_g > 0 && clear_g < total_g) {
+  if (share != Share::kRatio && total_g > 0 && clear_g > 0 && clear_g < total_g) {
     // The ratio's own total is a sample too: E[clear / total] is not the clear share, and
     // next to a contact, where the nearest pairs carry the transport and few rays reach them,
     // it is low on every link (the furnished box of reflectance 0.9 lost 9 % at epsilon 1,
     // 165,644 of its 165,650 links quick; 0.3 % at the default epsilon). Against the node
     // rule's mean kernel the blocked rays' mean kernel is unbiased: its noise only from the
     // blocked rays, and the sum over many links, which is all that matters for links this
-    // small, without the bias. By the kernel alone: for an emitter whose light is constant
-    // over the element (order 1; see the quick links in transfer.cpp). All clear or all
-    // blocked stay 1 and 0.
+    // small, without the bias. All clear or all blocked stay 1 and 0.
     const double rule = RuleKernel(ps);
-    if (rule > 0) return std::clamp(1.0 - (total_g - clear_g) / (kRays * rule), 0.0, 1.0);
+    if (rule > 0) {
+      const double unbiased = 1.0 - (total_g - clear_g) / (kRays * rule);
+      // By the kernel alone: for an emitter whose light is constant over the element (order
+      // 1; see the quick links in transfer.cpp).
+      if (share == Share::kBlocked) return std::clamp(unbiased, 0.0, 1.0);
+      // Where the light varies over the element (orders 2 and 3), weighed by it, which keeps
+      // where the emitter is bright and where it is hidden together (see DenseVisibility):
+      // the light-weighted ratio, less the bias the same rays' kernel-weighted ratio shows
+      // against the unbiased share. The kernel's heavy tail next to a contact biases both
+      // ratios alike; the light's variation over the element changes little of it.
+      if (total > 0) return std::clamp(clear / total + unbiased - clear_g / total_g, 0.0, 1.0);
+    }
   }
   if (!(total > 0)) total = total_g, clear = clear_g;
   return clear == total ? 1.0 : clear / total;

@@ -531,7 +531,9 @@ TEST(OfficeScenes, FurnishedSolveLosesNoEnergyAndCullingChangesNothing) {
     EXPECT_NEAR(a[i].radiosity[0], b[i].radiosity[0], 0.05 * b[i].radiosity[0]) << a[i].name;
   }
   EXPECT_NEAR(ta, tb, 1e-3 * tb);
-  EXPECT_GE(within, 0.99 * compared);  // measured: 99.4 % within 1 %, worst 2.5 %
+  // Measured: 98.9 % within 1 % (99.4 % with the quick links' ratio, before its bias was taken
+  // off at orders 2 and 3: the unbiased few-ray estimates are noisier link by link).
+  EXPECT_GE(within, 0.985 * compared);
 }
 
 TEST(OfficeScenes, CameraLooksAtADeskFromInsideAnOffice) {

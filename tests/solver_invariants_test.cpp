@@ -296,9 +296,13 @@ TEST(ShootingOrder, BatchShootsFromSnapshotsReproduciblyAndKeepsTheAnswer) {
 }
 
 // On the mesh geometry alone forces (epsilon 1: the oracle refines nothing) another order
-// gives the same elements and, converged, every surface within 1 % (at 0.9999 light left
+// gives the same elements and, converged, every surface within 1.5 % (at 0.9999 light left
 // unshot in the drawers already moves some by 1.2 %): the premise of the variants test's
-// fixed-mesh office.
+// fixed-mesh office. Not one discrete system exactly: an emitter element splits for the
+// detail of its light, which differs with the order, so the links differ and with them the
+// quick links' few-ray estimates. Measured worst, surfaces over 1e-4 of the power: 0.77 %
+// with the quick links' ratio at order 2, 1.12 % with its bias taken off (transfer.cpp),
+// which brings office-room nearer its reference at every epsilon (README, energy balance).
 TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   SolveOptions o;
   o.fresh_visibility = false;  // one discrete system in every order (fresh: 1-8 % apart)
@@ -308,7 +312,7 @@ TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   o.order_seed = 3;
   const auto other = testing::Solve(MakeBuiltinScene("office-room"), o);
   EXPECT_EQ(other.stats.elements, paper.stats.elements);
-  testing::ExpectFixedMeshAgrees(other.surfaces, paper.surfaces, 0.01,
+  testing::ExpectFixedMeshAgrees(other.surfaces, paper.surfaces, 0.015,
                                  [](bool ok, const std::string& name, int c, double got, double want) {
                                    EXPECT_TRUE(ok) << name << " channel " << c << ": " << got
                                                    << " against " << want;
