@@ -302,8 +302,10 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
       // where the emitter is bright and where it is hidden together (see DenseVisibility):
       // the light-weighted ratio, less the bias the same rays' kernel-weighted ratio shows
       // against the unbiased share. The kernel's heavy tail next to a contact biases both
-      // ratios alike; the light's variation over the element changes little of it.
-      if (total > 0) return std::clamp(clear / total + unbiased - clear_g / total_g, 0.0, 1.0);
+      // ratios alike; the light's variation over the element changes little of it. Where
+      // the light is not positive at any ray, the kernel alone weighs (as below): unbiased.
+      const double corrected = total > 0 ? clear / total + unbiased - clear_g / total_g : unbiased;
+      return std::clamp(corrected, 0.0, 1.0);
     }
   }
   if (!(total > 0)) total = total_g, clear = clear_g;
