@@ -297,12 +297,15 @@ TEST(ShootingOrder, BatchShootsFromSnapshotsReproduciblyAndKeepsTheAnswer) {
 
 // On the mesh geometry alone forces (epsilon 1: the oracle refines nothing) another order
 // gives the same elements and, converged, every surface within 1.5 % (at 0.9999 light left
-// unshot in the drawers already moves some by 1.2 %): the premise of the variants test's
-// fixed-mesh office. Not one discrete system exactly: an emitter element splits for the
-// detail of its light, which differs with the order, so the links differ and with them the
-// quick links' few-ray estimates. Measured worst, surfaces over 1e-4 of the power: 0.77 %
-// with the quick links' ratio at order 2, 1.12 % with its bias taken off (transfer.cpp),
-// which brings office-room nearer its reference at every epsilon (README, energy balance).
+// unshot in the drawers already moves some by 1.2 %). Not one discrete system exactly: at
+// order 2 a quick link weighs its rays by the light of the shot, which differs with the
+// order. Weighed by the kernel alone, as at order 1, the emitter variant at 4 and 8 threads
+// agreed with the sequential solve within 0.013 %, but office-room's L1 error at epsilon
+// 1e-4 grew from 0.47 to 0.54 %. Measured worst, surfaces over 1e-4 of the power: 0.77 %
+// with the quick links' ratio at order 2, 1.12 % with its bias taken off (transfer.cpp).
+// The variants test's fixed-mesh office therefore runs at order 1, where the system is one:
+// 0.14 % at most over three reordered solves and six runs of emitter and transfer at 8
+// threads (bench/configs/order.json).
 TEST(ShootingOrder, FixedMeshAgreesAcrossOrders) {
   SolveOptions o;
   o.fresh_visibility = false;  // one discrete system in every order (fresh: 1-8 % apart)

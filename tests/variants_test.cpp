@@ -186,10 +186,16 @@ SolveOptions OptionsFor(const std::string& name) {
   if (name == "office_fixed_mesh") {
     // Epsilon 1: the oracle refines nothing. Elements split only where geometry forces it
     // (pairs whose samples cannot see each other), and every link after the light's first
-    // shot, which opens every order, is a quick link. So every variant solves the same
-    // discrete system, and the order matters only through what is left unshot; hence the
-    // high convergence (README, "Does the answer depend on the shooting order?").
-    // ThreadSanitizer, with 3 % agreement, stops at 0.9999.
+    // shot, which opens every order, is a quick link. At order 1 a quick link's visibility
+    // is the kernel's alone, so every variant solves the same discrete system, and the
+    // order matters only through what is left unshot; hence the high convergence (README,
+    // "Does the answer depend on the shooting order?": 0.14 % at most over nine orders). At
+    // orders 2 and 3 the rays are weighed by the light of the shot too, which differs with
+    // the order: the fixed-mesh office then lands 0.45 % or, in some orders, 1.1-1.55 %
+    // off on a bookcase back (emitter at 4 threads, 2026-12-25), no longer one system.
+    // The other scenes check the variants at order 2. ThreadSanitizer, with 3 % agreement,
+    // stops at 0.9999.
+    so.order = 1;
     so.epsilon = 1;
     so.convergence = kThreadSanitizer ? 0.9999 : 0.99999;
   }
