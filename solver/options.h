@@ -37,9 +37,11 @@ struct SolveOptions {
   // threshold. A link onto a receiver element that finer links have subdivided goes to its
   // children when its misplacement times its siblings' number exceeds this share of the
   // threshold (no new elements, more links). 0: off. 0.3 makes order 1 converge on an
-  // elongated furnace; it is not the default because the quick links it multiplies lose
-  // energy in a lit closed box (README, "Exact answers, hard cases, energy balance").
-  // See Refine in transfer.cpp.
+  // elongated furnace and keeps it within 1 % at every order at reflectance 0.99; with it
+  // quick near links are integrated adaptively from a smaller share of their emitter's
+  // light (transfer.cpp), or the links it pushes down lose energy. It is not the default: at
+  // equal time it helps order 1 on office-room, on cornell only above 0.55 % (README, "Exact
+  // answers, hard cases, energy balance"). See Refine in transfer.cpp.
   double sibling_share = 0;
   // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
   // first. Otherwise each shot takes a surface drawn, from this seed, among those with at

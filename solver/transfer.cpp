@@ -27,6 +27,13 @@ constexpr double kDetailShare = 1e-4;
 // 0.99 at epsilon 1, 0.1-0.3 give the same balance, 0.4 lets the cube gain 0.19 % (0.2:
 // 3e-5) and 0.5 the box 1 x 1 x 3 23 % (as before; 0.2: 1.4 %).
 constexpr double kLargeShare = 0.2;
+// The same with sibling links (SolveOptions::sibling_share): the links they push onto a
+// receiver's children are small and near, most of them quick, each below kLargeShare, and
+// next to a shared edge the node rule's error has one sign on every one. At order 2 the
+// elongated furnace lost 0.053 % at rho 0.8 and 0.73 % at rho 0.99 with share 0.3 (0.002 and
+// 0.04 % without); at 0.05, 0.004 % and none (+0.0003 %). Taken at every setting it costs
+// office-room 6.5 % (1.70 -> 1.81 s) for nothing measurable, so only with sibling links.
+constexpr double kSiblingLargeShare = 0.05;
 
 // Expected share of a pair's transport lost to a shadow (or light) that all m rays of an
 // unbiased first look miss: a blocked share q escapes m independent rays with probability
@@ -298,8 +305,9 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
     std::fill(vis, vis + ps.P, clear);
     ++ctx_.counters.quick_links;
     // Taking a large share of the emitter's light, its power is integrated adaptively (Gather).
+    const double large = s_.options_.sibling_share > 0 ? kSiblingLargeShare : kLargeShare;
     ps.large_share = ps.near && std::max(ps.fr.area / ps.fe.area * ps.side_fmax[0],
-                                         ps.side_fmax[1]) > kLargeShare;
+                                         ps.side_fmax[1]) > large;
     if (plan_tasks_ != nullptr) {
       plan_tasks_->push_back({r, e});
       return true;

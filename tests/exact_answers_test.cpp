@@ -250,5 +250,26 @@ TEST(SiblingLinks, AnElongatedFurnaceAtOrderOneConvergesAsEpsilonFalls) {
   EXPECT_LT(fine, 0.5 * coarse) << "coarse " << coarse << ", fine " << fine;
 }
 
+// The links sibling links push onto a receiver's children are small and near, most quick:
+// integrated by the node rule, each lost a little next to the shared edges, with one sign,
+// and at order 2 the elongated furnace (rho 0.8, share 0.3) lost 0.053 % (0.73 % at rho
+// 0.99). With sibling links a quick near link taking 5 % of its emitter's light is
+// integrated adaptively (transfer.cpp, kSiblingLargeShare): 0.004 %.
+TEST(SiblingLinks, KeepAnElongatedFurnacesEnergyAtOrderTwo) {
+  SolveOptions o;
+  o.order = 2;
+  o.convergence = 0.9999;
+  o.sibling_share = 0.3;
+  const auto r = testing::Solve(MakeBuiltinScene("furnace:reflectance=0.8,length=3"), o);
+  for (int c = 0; c < 3; ++c) {
+    const double balance = (r.energy.absorbed[c] + r.energy.unshot[c]) / r.energy.emitted[c] - 1;
+    EXPECT_LT(std::abs(balance), 1e-4) << "channel " << c;
+  }
+  double w = 0;
+  for (const auto& s : r.surfaces)
+    for (int c = 0; c < 3; ++c) w = std::max(w, RelativeError(s.radiosity[c], 5.0));
+  EXPECT_LT(w, 0.005);
+}
+
 }  // namespace
 }  // namespace hrad
