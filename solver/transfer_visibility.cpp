@@ -304,6 +304,9 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
       // against the unbiased share. The kernel's heavy tail next to a contact biases both
       // ratios alike; the light's variation over the element changes little of it. Where
       // the light is not positive at any ray, the kernel alone weighs (as below): unbiased.
+      // Its price: the share depends on the shape of the shot's light, so at orders 2 and 3
+      // a fixed mesh is not one discrete system in every shooting order (up to 1.55 % on
+      // office-room's fixed mesh; README, "Does the answer depend on the shooting order?").
       const double corrected = total > 0 ? clear / total + unbiased - clear_g / total_g : unbiased;
       return std::clamp(corrected, 0.0, 1.0);
     }
