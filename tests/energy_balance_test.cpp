@@ -119,9 +119,20 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
 // 2026-12-24, the worst channel: frozen -21.5 / -19.8 / -17.9 % at orders 1-3 (over twelve
 // seeds of the hash, order 1 ranged -19.5 to +3.4 %), fresh -9.8 / -8.4 / -6.2 %; the lamp's
 // first shot, which carries most of the light, casts draw 0 either way, so its noise stays.
-// Since the quick links' share lost its bias (QuickLinks.TheirVisibilityLoses...), fresh
-// -0.003 / -0.016 / 0.000 % at orders 1-3, frozen -5.0 % at order 1 (2026-12-25): fresh
-// draws balance to rounding, so "no gain" is the solver's usual 1e-4.
+// Since the quick links' share lost its bias (below), fresh -0.003 / -0.016 / 0.000 % at
+// orders 1-3, frozen -5.0 % at order 1 (2026-12-25): fresh draws balance to rounding, so "no
+// gain" is the solver's usual 1e-4, and the loss is held to 0.1 %.
+//
+// A quick link's clear share from its 8 rays was the clear rays' kernel-weighted sum over all
+// the rays' (a ratio, biased by O(1 / n): next to a contact the nearest pairs carry the
+// transport and few rays reach them). Over the 165,644 quick links of the furnished box at
+// epsilon 1 that bias had one sign: it lost 9.8 % of the emitted power at order 1 (worst
+// channel, convergence 0.99), and 2.7 % at reflectance 0.99 and the default epsilon. At order
+// 1 the blocked rays' mean kernel against the node rule's is unbiased: measured -0.003 %
+// (2026-12-25). At orders 2 and 3, weighed by the light, the ratio less the bias the
+// kernel-weighted ratio of the same rays shows against that share: -10.8 / -9.1 % before,
+// -0.016 / 0.000 % after (orders 2 / 3, worst channel; 2026-12-25).
+//
 // At the default epsilon (convergence 0.999) the balance, worst channel: frozen +0.33 /
 // +0.38 / +0.64 % gained, fresh -0.05 / -0.01 / +0.13 % (order 3, 10 s, not run here).
 TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
@@ -135,7 +146,8 @@ TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
     o.fresh_visibility = true;
     const auto fresh = testing::Solve(MakeBuiltinScene("furnished-box"), o);
     EXPECT_GT(Loss(fresh.energy), Loss(frozen.energy) + 0.02) << "epsilon 1, order " << order;
-    EXPECT_LE(Gain(fresh.energy), 1e-4) << "epsilon 1, order " << order;
+    testing::ExpectNoEnergyGained(fresh.energy, "epsilon 1, order " + std::to_string(order));
+    EXPECT_GE(Loss(fresh.energy), -1e-3) << "epsilon 1, order " << order;
   }
   for (int order = 1; order <= 2; ++order) {
     SolveOptions o;
@@ -143,27 +155,6 @@ TEST(ClosedScenes, FreshVisibilityDrawsKeepTheFurnishedBoxsEnergy) {
     const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
     EXPECT_LE(Gain(r.energy), 1e-4) << "default epsilon, order " << order;
     EXPECT_GE(Loss(r.energy), -0.01) << "default epsilon, order " << order;
-  }
-}
-
-// A quick link's clear share from its 8 rays was the clear rays' kernel-weighted sum over all
-// the rays' (a ratio, biased by O(1 / n): next to a contact the nearest pairs carry the
-// transport and few rays reach them). Over the 165,644 quick links of the furnished box at
-// epsilon 1 that bias had one sign: it lost 9.8 % of the emitted power at order 1 (worst
-// channel, convergence 0.99), and 2.7 % at reflectance 0.99 and the default epsilon. At order
-// 1 the blocked rays' mean kernel against the node rule's is unbiased: measured -0.003 %
-// (2026-12-25). At orders 2 and 3, weighed by the light, the ratio less the bias the
-// kernel-weighted ratio of the same rays shows against that share: -10.8 / -9.1 % before,
-// -0.016 / 0.000 % after (orders 2 / 3, worst channel; 2026-12-25).
-TEST(QuickLinks, TheirVisibilityLosesNoEnergyInTheFurnishedBoxAtEveryOrder) {
-  for (int order = 1; order <= 3; ++order) {
-    SolveOptions o;
-    o.order = order;
-    o.epsilon = 1;
-    o.convergence = 0.99;
-    const auto r = testing::Solve(MakeBuiltinScene("furnished-box"), o);
-    testing::ExpectNoEnergyGained(r.energy, "epsilon 1, order " + std::to_string(order));
-    EXPECT_GE(Loss(r.energy), -1e-3) << "epsilon 1, order " << order;
   }
 }
 
