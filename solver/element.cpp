@@ -96,7 +96,8 @@ void Subdivide(Element* e, Shape shape, const ElementLayout& layout, ElementAllo
     }
     child->unshot_energy = static_cast<float>(SquaredNorm(cu, kChannels * n));
   }
-  e->children = reinterpret_cast<Element*>(block);
+  // Published last, with release: CounterpartSubdivided may read it from another thread.
+  __atomic_store_n(&e->children, reinterpret_cast<Element*>(block), __ATOMIC_RELEASE);
 }
 
 void FreeHierarchy(Element* root, const ElementLayout& layout) {
@@ -185,6 +186,21 @@ const Element* FindCounterpart(const Element* root, Shape shape, const ElementLa
   return x;
 }
 
+bool CounterpartSubdivided(const Element* root, Shape shape, const ElementLayout& layout,
+                           const Element& e) {
+  const double h = std::ldexp(static_cast<double>(e.sign), -e.level);
+  const double c = shape == Shape::kTriangle ? 1.0 / 3 : 0.5;
+  const double s = e.s0 + h * c, t = e.t0 + h * c;
+  const Element* x = root;
+  for (;;) {
+    const Element* kids = __atomic_load_n(&x->children, __ATOMIC_ACQUIRE);
+    if (kids == nullptr) return false;
+    if (x->level >= e.level) return true;
+    x = reinterpret_cast<const Element*>(reinterpret_cast<const char*>(kids) +
+                                         ChildContaining(*x, shape, s, t) * layout.stride());
+  }
+}
+
 Element* CopyRoot(const Element* source, const ElementLayout& layout, ElementAllocator& alloc) {
   Element* copy = static_cast<Element*>(alloc.Allocate(layout.stride()));
   std::memcpy(static_cast<void*>(copy), source, layout.stride());
@@ -225,7 +241,8 @@ void CopyChildren(Element* e, const Element& source, const ElementLayout& layout
     child->children = nullptr;
     child->touched = 0;
   }
-  e->children = reinterpret_cast<Element*>(block);
+  // Published last, with release: CounterpartSubdivided may read it from another thread.
+  __atomic_store_n(&e->children, reinterpret_cast<Element*>(block), __ATOMIC_RELEASE);
 }
 
 }  // namespace hrad

@@ -129,6 +129,13 @@ const Element* FindLeaf(const Element* root, Shape shape, const ElementLayout& l
 const Element* FindCounterpart(const Element* root, Shape shape, const ElementLayout& layout,
                                const Element& e);
 
+// Whether the element of `root`'s hierarchy at e's place has children. Safe while another
+// thread holding that hierarchy's receiver lock subdivides it: Subdivide and CopyChildren
+// publish a block's children with a release store, read here with acquire loads (a lure's
+// transfer reads its receiver's subdivision this way, TransferContext::receiver_source).
+bool CounterpartSubdivided(const Element* root, Shape shape, const ElementLayout& layout,
+                           const Element& e);
+
 // A lazy copy of `source`: its root alone (coefficients, no children), from `alloc`. A
 // transfer shooting from it takes lower levels from `source` on demand
 // (TransferContext::emitter_source).

@@ -42,6 +42,10 @@ struct TransferContext {
   // Set when the emitter hierarchy passed to Transfer is a lazy copy of this one: where the
   // copy is coarser, children are copied from here on demand (or created by push).
   const Element* emitter_source = nullptr;
+  // Set when the receiver hierarchy passed to Transfer is a lure of this one (variants): the
+  // sibling links' test (SolveOptions::sibling_share) asks whether the receiver element is
+  // subdivided here, as a transfer into the receiver itself would (CounterpartSubdivided).
+  const Element* receiver_source = nullptr;
   TransferCounters counters;
   Rgb incident{0, 0, 0};  // W arriving at the receiver in the last Transfer()
   // Scratch of ShotReceivers: which patches the current emitter's rays met, and which the

@@ -274,7 +274,11 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   Variation vu;  // the unoccluded variation, once computed
   bool have_vu = false;
   const double sibling_share = s_.options_.sibling_share;
-  if ((sibling_share > 0 || s_.options_.receiver_detail > 0) && !r->IsLeaf()) {
+  // Whether r is subdivided: in a lure, whether its receiver's element is, so that a lure
+  // takes the links the receiver would (a lure starts as a bare root).
+  if ((sibling_share > 0 || s_.options_.receiver_detail > 0) &&
+      (!r->IsLeaf() || (ctx_.receiver_source != nullptr &&
+                        CounterpartSubdivided(ctx_.receiver_source, gr_.shape, lr_, *r)))) {
     vu = OracleVariation(ps, false);
     have_vu = true;
     const bool siblings_misplace =

@@ -62,7 +62,7 @@ set_tests_properties(variants_test.other PROPERTIES LABELS "unit;parallel")
 # The ThreadSanitizer smoke run (scripts/sanitize, in the README's test command): every
 # variant with each of its mechanisms at 2 and 4 threads on the small scenes.
 if(HRAD_SANITIZE MATCHES "thread")
-  add_test(NAME sanitize.variants_smoke COMMAND variants_test --gtest_filter=Smoke/*)
+  add_test(NAME sanitize.variants_smoke COMMAND variants_test --gtest_filter=Smoke/*:SiblingLinks.*)
   set_tests_properties(sanitize.variants_smoke PROPERTIES LABELS "sanitize"
     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 second_deadlock_stack=1")
 endif()

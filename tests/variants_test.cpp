@@ -514,6 +514,43 @@ TEST(FreshVisibility, TheElementVariantDrawsAsTheSequentialSolver) {
   EXPECT_GT(moved, 0);
 }
 
+// Sibling links (SolveOptions::sibling_share) take a link onto a receiver element to its
+// children where the receiver is already subdivided. A lure starts as a bare root, so a
+// transfer into one asks the receiver's own hierarchy (TransferContext::receiver_source):
+// one worker in the sequential order, whose lures are the likely-next-emitter heuristic's,
+// then makes the sequential links and answer. Reading only the lure's own structure it did
+// not: on cornell at share 0.3, 236,979 links against 247,695.
+TEST(SiblingLinks, ALureTakesTheLinksItsReceiverWould) {
+  SolveOptions so = OptionsFor("cornell");
+  so.sibling_share = 0.3;
+  const Scene scene = SceneNamed("cornell");
+  const Outcome ref = RunWithWatchdog(scene, so, "sequential", VariantOptions{}, "siblings reference");
+  for (const char* variant : {"emitter", "transfer", "element"}) {
+    VariantOptions vo;
+    vo.threads = std::string(variant) == "element" ? 4 : 1;
+    const Outcome got = RunWithWatchdog(scene, so, variant, vo, std::string(variant) + ", siblings");
+    SCOPED_TRACE(variant);
+    if (std::string(variant) != "element") EXPECT_GT(got.stats.lures.lures, 0);
+    ASSERT_EQ(got.stats.solve.shooting_iterations, ref.stats.solve.shooting_iterations);
+    EXPECT_EQ(got.stats.solve.elements, ref.stats.solve.elements);
+    EXPECT_EQ(got.stats.solve.counters.links, ref.stats.solve.counters.links);
+    ExpectSameAnswer(got, ref, std::string("cornell, siblings, ") + variant);
+  }
+  // Concurrent, a lure reads its receiver's subdivision while another worker extends it
+  // (under ThreadSanitizer in the smoke run): it finishes, gains no energy, and does the
+  // sequential solve's work to what reordering alone moves it.
+  VariantOptions vo;
+  vo.threads = 4;
+  const Outcome got = RunWithWatchdog(scene, so, "transfer", vo, "transfer, siblings, 4 threads");
+  EXPECT_GE(got.stats.solve.convergence, so.convergence);
+  testing::ExpectNoEnergyGained(got.energy, "cornell, siblings, transfer at 4 threads");
+  EXPECT_GT(got.stats.lures.lures, 0);
+  const double links = got.stats.solve.counters.links, want = ref.stats.solve.counters.links;
+  std::printf("siblings, transfer at 4 threads: %.0f links against %.0f, %lld lures\n", links, want,
+              static_cast<long long>(got.stats.lures.lures));
+  EXPECT_NEAR(links, want, 0.1 * want);
+}
+
 // With fresh draws (the default) the reordering variants agree with the sequential solve of
 // the same draws as a reordered run does with frozen ones: the refined furnished office's
 // bright surfaces within 2 %, power-weighted within 0.5 %, the mesh within 2 % (a

@@ -169,7 +169,9 @@ bool SharedState::Receive(int emitter, Element* copy, int receiver, Worker& w, R
     const uint64_t now = ReadCycles();
     w.counters->Trace(TraceKind::kLure, emitter, receiver, now, now);
   }
+  w.ctx.receiver_source = core_.root(receiver);
   core_.Transfer(emitter, copy, receiver, lure.root, w.ctx);
+  w.ctx.receiver_source = nullptr;
   lure.incident = w.ctx.incident;
   deliver(lure.incident);
   ++w.lures.lures;
