@@ -360,11 +360,26 @@ void AssembleElement(SimWorkload& w, const SimOps& line) {
   for (size_t s = 0; s < shots; ++s) {
     SimShot shot;
     shot.advance = std::move(groups[3 * s]);
-    // Culling inside the plan: the receivers phase, which workers share in blocks.
+    // Culling inside the plan: on one worker the receivers phase has three stretches
+    // (Solver::ShotReceivers): making the rays, tracing them and collecting what they met.
+    // Only the tracing is shared in blocks on more workers; worker 0 makes the rays before
+    // and collects after (element_level.cpp), so those two stay serial with the plan (all
+    // three shared, office-floor's 2-thread element level was simulated 22 % fast: the
+    // collection is a third of the phase). Without culling rays the phase is one serial
+    // stretch (the facing receivers listed).
+    const SimOps& plan = groups[3 * s + 1];
+    int stretches = 0;
+    for (const SimOp& op : plan)
+      stretches += IsMark(op, TraceKind::kPhase) && !(op.code & 0x80) &&
+                   (op.code & 0x7f) == static_cast<uint8_t>(Phase::kReceivers);
+    int stretch = 0;
     bool in_receivers = false;
-    for (const SimOp& op : groups[3 * s + 1]) {
-      if (IsMark(op, TraceKind::kPhase)) in_receivers = !(op.code & 0x80);
-      if (in_receivers && op.kind == SimOpKind::kCompute)
+    for (const SimOp& op : plan) {
+      if (IsMark(op, TraceKind::kPhase)) {
+        in_receivers = !(op.code & 0x80) && (op.code & 0x7f) == static_cast<uint8_t>(Phase::kReceivers);
+        stretch += in_receivers;
+      }
+      if (in_receivers && stretches == 3 && stretch == 2 && op.kind == SimOpKind::kCompute)
         shot.culling_cycles += op.cycles;
       else
         shot.plan.push_back(op);

@@ -58,6 +58,10 @@ class Synthetic {
     Section([] {});
   }
 
+  // Element level: each shot's plan culls its receivers with rays, as Solver::ShotReceivers
+  // does on one worker: making them, tracing them, collecting what they met (cycles each).
+  void Culling(uint64_t make, uint64_t trace, uint64_t collect) { culling_ = {make, trace, collect}; }
+
   // `serial`: cycles before the workers start (the run's serial set-up).
   Trace Make(uint64_t serial = 0, const std::string& queue = "optimized") {
     if (variant_ == "element") Idle();  // the last advance finds the run over
@@ -118,12 +122,18 @@ class Synthetic {
     t_ += 10;  // advance
     Idle();
     t_ += 10;  // plan
+    for (const uint64_t cycles : culling_) {  // the receivers phase's stretches
+      const uint64_t s = t_;
+      t_ += cycles;
+      Event(TraceKind::kPhase, static_cast<uint8_t>(Phase::kReceivers), s, s, t_);
+    }
     Idle();
     for (const Task& k : tasks) Body(emitter, k);
     Idle();
   }
 
   std::string variant_;
+  std::vector<uint64_t> culling_;
   uint64_t t_ = kStart;
   std::vector<TraceEvent> events_;
 };
@@ -248,6 +258,22 @@ TEST(SimulateSynthetic, ElementLevelSharesEachShot) {
   const SimResult r = Simulate(wb, 8, {});
   EXPECT_GT(r.splits, 0);
   EXPECT_GT(SpeedUp(wb, 8), 6.0);
+}
+
+// On more workers only the culling rays' tracing is shared in blocks; worker 0 makes the rays
+// before and collects what they met after (variants/element_level.cpp). All three shared,
+// office-floor's 2-thread element level was simulated 22 % fast (the collection is a third
+// of the receivers phase there).
+TEST(SimulateSynthetic, ElementLevelSharesOnlyTheCullingRaysTracing) {
+  Synthetic s("element");
+  s.Culling(100'000, 1'000'000, 500'000);
+  for (int shot = 0; shot < 20; ++shot) s.Shot(shot, Equal(8, 1'000'000));
+  const SimWorkload w = Workload(s.Make());
+  for (int p : {1, 2, 4, 8}) {
+    const double want = 20 * (600'000 + (1'000'000 + 8'000'000) / p) / kHz;
+    EXPECT_NEAR(Simulate(w, p, {}).seconds, want, 0.002 * want) << p;
+    ExpectAddsUp(w, Simulate(w, p, {}));
+  }
 }
 
 // A calibration trace of two workers' events, whole.
