@@ -143,6 +143,14 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
       throw SimTraceError("a trace of one worker: nothing shared to measure (record one on 2 threads or more)");
     Measure(Holds(trace), c);
     MeasureWakeups(trace, c);
+    size_t at = 0;
+    for (uint64_t k : per_worker) {
+      double sum = 0;
+      TakeGaps(trace.events.data() + at, k, &sum, &c.take_gaps);
+      c.take_gap += sum;
+      at += k;
+    }
+    if (c.take_gaps > 0) c.take_gap /= static_cast<double>(c.take_gaps);
     c.scene = trace.header.value("scene", "");
     c.patches = trace.header.value("patches", 0);
   } catch (const std::exception& e) {
@@ -155,9 +163,12 @@ std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why) {
 void CalibrateFor(const SimWorkload& w, SimCalibration& c) {
   c.shared_cycles = {};
   c.release_cycles = {};
+  c.take_cycles = 0;
   if (w.traced_threads != 1) return;  // its costs already are those of a shared machine
   // A section's slow-down is its own scene's: another scene's sections are other work.
   if (c.scene != w.scene || c.patches != w.patches) return;
+  if (w.variant == "element" && w.take_gaps >= 20 && c.take_gaps >= 20 && c.take_gap > w.take_gap)
+    c.take_cycles = static_cast<uint64_t>(c.take_gap - w.take_gap);
   for (int k = 0; k < kLockClasses; ++k)
     if (w.acquisitions[k] >= 20 && c.same_count[k] >= 20 && c.same_hold[k] > w.mean_hold[k])
       c.shared_cycles[k] = static_cast<uint64_t>(c.same_hold[k] - w.mean_hold[k]);

@@ -45,6 +45,7 @@ struct SimMachine {
   std::array<uint64_t, kLockClasses> wake_cycles{};
   std::array<uint64_t, kLockClasses> shared_cycles{};  // every section, when P > 1
   uint64_t wakeup_cycles = 0;  // a barrier's waiters run this long after the last arrival
+  uint64_t take_cycles = 0;    // the element level: every take of a transfer, when P > 1
 };
 
 class SimEngine;

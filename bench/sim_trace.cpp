@@ -49,4 +49,21 @@ void ExclusiveHolds(const TraceEvent* ev, size_t n,
   for (size_t j = 0; j < locks.size(); ++j) visit(ev[locks[j]], hold[j], after[j]);
 }
 
+void TakeGaps(const TraceEvent* ev, size_t n, double* sum, int64_t* count) {
+  // Events are recorded at their end; the next transfer recorded after a transfer is the
+  // next one the worker ran.
+  const TraceEvent* last = nullptr;  // the last whole transfer, nothing but phases since
+  for (size_t i = 0; i < n; ++i) {
+    const TraceEvent& e = ev[i];
+    if (e.kind == TraceKind::kPhase) continue;
+    if (e.kind == TraceKind::kTransfer && e.code == 0) {
+      if (last != nullptr && e.start >= last->end && e.start - last->end < 1'000'000)
+        *sum += static_cast<double>(e.start - last->end), ++*count;
+      last = &e;
+      continue;
+    }
+    last = nullptr;
+  }
+}
+
 }  // namespace hrad

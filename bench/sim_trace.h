@@ -66,4 +66,9 @@ std::vector<uint64_t> EventsPerWorker(const Trace& trace);
 void ExclusiveHolds(const TraceEvent* ev, size_t n,
                     const std::function<void(const TraceEvent&, uint64_t hold, uint64_t after)>& visit);
 
+// The element level's take: per worker, from the end of a whole transfer to the start of
+// the next whole transfer when only phases (its receiver's push/pull) are recorded between
+// (no idle, lock or split transfer), gaps past 1e6 cycles left out. Adds their sum and count.
+void TakeGaps(const TraceEvent* ev, size_t n, double* sum, int64_t* count);
+
 }  // namespace hrad

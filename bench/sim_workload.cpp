@@ -492,11 +492,17 @@ std::optional<SimWorkload> ExtractWorkload(const Trace& trace, const std::string
     for (size_t k = 0, at = 0; k < per_worker.size(); at += per_worker[k], ++k) {
       const TraceEvent* ev = trace.events.data() + at;
       for (size_t i = 0; i < per_worker[k]; ++i) Check(ev[i], at + i, w.patches);
+      if (w.variant == "element") {
+        double sum = 0;
+        TakeGaps(ev, per_worker[k], &sum, &w.take_gaps);
+        w.take_gap += sum;
+      }
       ExclusiveHolds(ev, per_worker[k], [&](const TraceEvent& e, uint64_t hold, uint64_t gap) {
         held[e.code] += static_cast<double>(hold), ++w.acquisitions[e.code];
         after[e.code] += static_cast<double>(gap);
       });
     }
+    if (w.take_gaps > 0) w.take_gap /= static_cast<double>(w.take_gaps);
     for (int k = 0; k < kLockClasses; ++k) {
       w.mean_hold[k] = w.acquisitions[k] > 0 ? held[k] / w.acquisitions[k] : 0;
       w.mean_after[k] = w.acquisitions[k] > 0 ? after[k] / w.acquisitions[k] : 0;

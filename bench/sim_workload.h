@@ -79,6 +79,10 @@ struct SimWorkload {
   // Per lock class: the mean gap after a release to the worker's next recorded step.
   std::array<double, kLockClasses> mean_after{};
   std::array<int64_t, kLockClasses> acquisitions{};
+  // Element level: the mean gap between two whole transfers a worker runs in a row (TakeGaps):
+  // the receiver's finish and the next take, on this (1-thread) trace.
+  double take_gap = 0;
+  int64_t take_gaps = 0;
 };
 
 // The workload of `trace` for simulating its variant with sorted list `queue` ("" = the

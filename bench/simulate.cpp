@@ -267,7 +267,9 @@ class EmitterProtocol final : public SimProtocol {
 class ElementProtocol final : public SimProtocol {
  public:
   enum Tag { kShot, kPlan, kTake, kPieceDone };
-  ElementProtocol(const SimWorkload& w, int procs) : w_(w), procs_(procs) {
+  // `take_cycles`: what each take costs more on a shared machine (SimMachine).
+  ElementProtocol(const SimWorkload& w, int procs, uint64_t take_cycles)
+      : w_(w), procs_(procs), take_cycles_(procs > 1 ? take_cycles : 0) {
     int m = w.patches;
     for (const SimShot& s : w.shots)
       for (const SimTransfer& t : s.transfers) m = std::max(m, t.receiver + 1);
@@ -350,6 +352,7 @@ class ElementProtocol final : public SimProtocol {
       left_ -= expected;
       const SimTransfer& t = shot.transfers[static_cast<size_t>(i)];
       ++transfers_;
+      if (take_cycles_ > 0) e.Compute(p, take_cycles_);
       if (procs_ == 1 || expected * procs_ <= left) {
         e.Ops(p, &t.body, true);
         e.Then(p, kTake, static_cast<int64_t>(s));
@@ -371,6 +374,7 @@ class ElementProtocol final : public SimProtocol {
 
   const SimWorkload& w_;
   int procs_;
+  uint64_t take_cycles_;
   std::vector<int64_t> last_cost_;
   std::vector<std::pair<int64_t, int>> order_;  // (expected cycles, transfer)
   size_t next_ = 0;
@@ -401,7 +405,7 @@ SimResult Simulate(const SimWorkload& w, int threads, const SimMachine& machine)
         r.transfers += op.kind == SimOpKind::kMark && op.mark == static_cast<uint8_t>(TraceKind::kTransfer) &&
                        op.code == 0;
   } else {
-    ElementProtocol p(w, threads);
+    ElementProtocol p(w, threads, machine.take_cycles);
     parallel = engine.Run(p);
     r.transfers = p.transfers();
     r.splits = p.splits();

@@ -71,6 +71,9 @@ nlohmann::json CalibrationJson(const SimCalibration& c, bool handoff_given) {
           {"handoffs_past_1ms", c.handoff_outliers},
           {"barrier_wakeup_cycles", c.wakeup_cycles},
           {"barrier_wakeups", c.wakeups},
+          {"take_gap_cycles", c.take_gap},
+          {"take_gaps", c.take_gaps},
+          {"take_cycles", c.take_cycles},
           {"handoff_given", handoff_given},
           {"contended_handoffs", c.handoffs},
           {"lock_classes", classes}};
@@ -165,6 +168,7 @@ int RunSimulateCommand(const SimulateArgs& a) {
   machine.wake_cycles = cal.wake_cycles;
   machine.shared_cycles = cal.shared_cycles;
   machine.wakeup_cycles = cal.wakeup_cycles;
+  machine.take_cycles = cal.take_cycles;
   const double hz = w->cycles_per_second;
   // The engine's checks (a release of a lock not held, a processor never finishing) mean
   // a trace that breaks its protocol: bad input.

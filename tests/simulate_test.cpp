@@ -432,6 +432,55 @@ TEST(SimulateCalibration, ChargesWhatAReleaseCostsMoreWhenShared) {
   EXPECT_EQ(c->release_cycles[k], 0u);
 }
 
+// The element level's take: between two whole transfers a worker runs in a row it finishes
+// the receiver and takes the next, writing counters every worker shares. The calibration
+// trace's gap there, less the 1-thread workload's, is charged to every take when P > 1
+// (office-floor: 563 cycles on 2 threads against 128 on 1; its prediction -12.0 -> -7.0 %).
+TEST(SimulateCalibration, ChargesWhatAnElementTakeCostsMoreWhenShared) {
+  Synthetic s("element");
+  for (int shot = 0; shot < 20; ++shot) s.Shot(shot, Equal(8, 1'000'000));
+  const SimWorkload w = Workload(s.Make());
+  EXPECT_EQ(w.take_gaps, 20 * 7);  // 7 gaps per shot; a barrier ends a run of transfers
+  EXPECT_EQ(w.take_gap, 0);         // back to back
+  std::vector<TraceEvent> w0, w1;
+  for (int k = 0; k < 2; ++k) {
+    uint64_t t = 1'000'000;
+    for (int i = 0; i < 40; ++i) {
+      TraceEvent e = MakeTraceEvent(TraceKind::kTransfer, 0, t, t, t + 1000, 1, i);
+      e.worker = static_cast<uint16_t>(k);
+      (k == 0 ? w0 : w1).push_back(e);
+      t += 1500;  // 500 cycles from one transfer's end to the next one's start
+    }
+  }
+  Trace tr = TwoWorkers(w0, w1);
+  tr.header["scene"] = "synthetic";
+  tr.header["patches"] = 1000;
+  std::string why;
+  std::optional<SimCalibration> c = Calibrate(tr, &why);
+  ASSERT_TRUE(c) << why;
+  EXPECT_EQ(c->take_gaps, 2 * 39);
+  EXPECT_NEAR(c->take_gap, 500, 1e-9);
+  CalibrateFor(w, *c);
+  EXPECT_EQ(c->take_cycles, 500u);
+  SimMachine machine;
+  machine.take_cycles = c->take_cycles;
+  // On 2 processors each takes 4 of a shot's 8 transfers: 4 takes' more per shot.
+  const double more = Simulate(w, 2, machine).seconds - Simulate(w, 2, {}).seconds;
+  EXPECT_NEAR(more, 20 * 4 * 500 / kHz, 0.01 * 20 * 4 * 500 / kHz);
+  ExpectAddsUp(w, Simulate(w, 2, machine));
+  // On 4, between 2 and 4 takes' more per shot on the slowest processor (3 here: the
+  // processors do not take two transfers each).
+  const double more4 = Simulate(w, 4, machine).seconds - Simulate(w, 4, {}).seconds;
+  EXPECT_GE(more4, 20 * 2 * 500 / kHz * 0.99);
+  EXPECT_LE(more4, 20 * 4 * 500 / kHz);
+  ExpectAddsUp(w, Simulate(w, 4, machine));
+  EXPECT_EQ(Simulate(w, 1, machine).seconds, Simulate(w, 1, {}).seconds);
+  // Another scene's calibration: its gaps are other work, nothing is charged.
+  c->scene = "elsewhere";
+  CalibrateFor(w, *c);
+  EXPECT_EQ(c->take_cycles, 0u);
+}
+
 // A worker leaving the protocol lock to wait for work does both in one step, as a condition
 // variable does. Worker 0 releases at 10 and waits; worker 1 takes the lock at 15 and
 // notifies. With the release costing 100 cycles on a shared machine, a release and a wait as
