@@ -285,6 +285,19 @@ Trace TwoWorkers(const std::vector<TraceEvent>& w0, const std::vector<TraceEvent
   return t;
 }
 
+// The calibration of two workers' events recorded on the synthetic workloads' scene (a
+// section's or a take's slow-down is measured against its own scene only).
+std::optional<SimCalibration> CalibrateOnTheSyntheticScene(const std::vector<TraceEvent>& w0,
+                                                           const std::vector<TraceEvent>& w1) {
+  Trace tr = TwoWorkers(w0, w1);
+  tr.header["scene"] = "synthetic";
+  tr.header["patches"] = 1000;
+  std::string why;
+  std::optional<SimCalibration> c = Calibrate(tr, &why);
+  EXPECT_TRUE(c) << why;
+  return c;
+}
+
 // Two workers taking one mutex in turns, a section after the other's costing 300 cycles more
 // than after one's own, every other acquisition waiting 50 cycles past the release: the
 // calibration measures both, and the simulator charges the migration where holders change.
@@ -411,12 +424,8 @@ TEST(SimulateCalibration, ChargesWhatAReleaseCostsMoreWhenShared) {
     mine.push_back(next);
     t += 2000;
   }
-  Trace tr = TwoWorkers(w0, w1);
-  tr.header["scene"] = "synthetic";
-  tr.header["patches"] = 1000;
-  std::string why;
-  std::optional<SimCalibration> c = Calibrate(tr, &why);
-  ASSERT_TRUE(c) << why;
+  std::optional<SimCalibration> c = CalibrateOnTheSyntheticScene(w0, w1);
+  ASSERT_TRUE(c);
   CalibrateFor(w, *c);
   EXPECT_EQ(c->release_cycles[k], 700u);
   SimMachine machine;
@@ -452,12 +461,8 @@ TEST(SimulateCalibration, ChargesWhatAnElementTakeCostsMoreWhenShared) {
       t += 1500;  // 500 cycles from one transfer's end to the next one's start
     }
   }
-  Trace tr = TwoWorkers(w0, w1);
-  tr.header["scene"] = "synthetic";
-  tr.header["patches"] = 1000;
-  std::string why;
-  std::optional<SimCalibration> c = Calibrate(tr, &why);
-  ASSERT_TRUE(c) << why;
+  std::optional<SimCalibration> c = CalibrateOnTheSyntheticScene(w0, w1);
+  ASSERT_TRUE(c);
   EXPECT_EQ(c->take_gaps, 2 * 39);
   EXPECT_NEAR(c->take_gap, 500, 1e-9);
   CalibrateFor(w, *c);
