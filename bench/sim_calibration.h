@@ -64,7 +64,7 @@ struct SimCalibration {
   // write counters every worker shares: the next receiver's index, the work left, the
   // delivered power), and, set by CalibrateFor against a 1-thread element workload of the
   // same scene, what a take costs more when the machine is shared: that gap less the
-  // workload's own (office-floor: 471 cycles on 2 threads against 149 on 1).
+  // workload's own (office-floor: 563 cycles on 2 threads against 128 on 1).
   double take_gap = 0;
   int64_t take_gaps = 0;
   uint64_t take_cycles = 0;
@@ -72,8 +72,8 @@ struct SimCalibration {
 // Null (and `why`) when the trace is not whole or has one worker.
 std::optional<SimCalibration> Calibrate(const Trace& trace, std::string* why);
 
-// Sets `c.shared_cycles`, `c.release_cycles` and `c.take_cycles` for simulating the 1-thread workload `w`
-// (nothing for another).
+// Sets `c.shared_cycles`, `c.release_cycles` and `c.take_cycles` for simulating the 1-thread
+// workload `w` (nothing for another).
 void CalibrateFor(const SimWorkload& w, SimCalibration& c);
 
 }  // namespace hrad

@@ -170,14 +170,21 @@ int ChildContaining(const Element& e, Shape shape, double s, double t) {
   return (es >= 0.5 ? 1 : 0) + (et >= 0.5 ? 2 : 0);
 }
 
+// A point well inside e (its centroid), in patch coordinates: it picks the path to e's place
+// in another hierarchy of the same patch.
+void PointInside(const Element& e, Shape shape, double* s, double* t) {
+  const double h = std::ldexp(static_cast<double>(e.sign), -e.level);
+  const double c = shape == Shape::kTriangle ? 1.0 / 3 : 0.5;
+  *s = e.s0 + h * c;
+  *t = e.t0 + h * c;
+}
+
 }  // namespace
 
 const Element* FindCounterpart(const Element* root, Shape shape, const ElementLayout& layout,
                                const Element& e) {
-  // A point well inside e (its centroid) picks the path; levels and origins confirm it.
-  const double h = std::ldexp(static_cast<double>(e.sign), -e.level);
-  const double c = shape == Shape::kTriangle ? 1.0 / 3 : 0.5;
-  const double s = e.s0 + h * c, t = e.t0 + h * c;
+  double s, t;  // levels and origins confirm the path
+  PointInside(e, shape, &s, &t);
   const Element* x = root;
   while (x->level < e.level) {
     if (x->IsLeaf()) return nullptr;
@@ -188,9 +195,8 @@ const Element* FindCounterpart(const Element* root, Shape shape, const ElementLa
 
 bool CounterpartSubdivided(const Element* root, Shape shape, const ElementLayout& layout,
                            const Element& e) {
-  const double h = std::ldexp(static_cast<double>(e.sign), -e.level);
-  const double c = shape == Shape::kTriangle ? 1.0 / 3 : 0.5;
-  const double s = e.s0 + h * c, t = e.t0 + h * c;
+  double s, t;
+  PointInside(e, shape, &s, &t);
   const Element* x = root;
   for (;;) {
     const Element* kids = __atomic_load_n(&x->children, __ATOMIC_ACQUIRE);
