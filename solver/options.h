@@ -39,9 +39,11 @@ struct SolveOptions {
   // threshold (no new elements, more links). 0: off. 0.3 makes order 1 converge on an
   // elongated furnace and keeps it within 1 % at every order at reflectance 0.99; with it
   // quick near links are integrated adaptively from a smaller share of their emitter's
-  // light (transfer.cpp), or the links it pushes down lose energy. It is not the default: at
-  // equal time it helps order 1 on office-room, on cornell only above 0.55 % (README, "Exact
-  // answers, hard cases, energy balance"). See Refine in transfer.cpp.
+  // light (transfer.cpp), or the links it pushes down lose energy. It is not the default:
+  // tried as one (2026-12-25), at order 1 it lost 0.3-0.7 % next to contacts and thin
+  // coverings (the box with a floating plate, coplanar-overlap; cause not found) and cost
+  // cornell 1.6-2.0 x the time (README, "Exact answers, hard cases, energy balance"). See
+  // Refine in transfer.cpp.
   double sibling_share = 0;
   // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
   // first. Otherwise each shot takes a surface drawn, from this seed, among those with at
