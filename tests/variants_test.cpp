@@ -530,7 +530,9 @@ TEST(SiblingLinks, ALureTakesTheLinksItsReceiverWould) {
     vo.threads = std::string(variant) == "element" ? 4 : 1;
     const Outcome got = RunWithWatchdog(scene, so, variant, vo, std::string(variant) + ", siblings");
     SCOPED_TRACE(variant);
-    if (std::string(variant) != "element") EXPECT_GT(got.stats.lures.lures, 0);
+    if (std::string(variant) != "element") {
+      EXPECT_GT(got.stats.lures.lures, 0);
+    }
     ASSERT_EQ(got.stats.solve.shooting_iterations, ref.stats.solve.shooting_iterations);
     EXPECT_EQ(got.stats.solve.elements, ref.stats.solve.elements);
     EXPECT_EQ(got.stats.solve.counters.links, ref.stats.solve.counters.links);
