@@ -292,26 +292,45 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   // oracle, and for visibility the clear share of a few jittered rays (aligned nodes would
   // be biased by their alignment), the same for every node.
   if (whole_transport + err_emitter <= kQuickShare * threshold_) {
-    // At order 1 the emitter's light is constant over the element (its detail a quick link
-    // bounds), so the kernel alone weighs the rays and the blocked share is unbiased. At
-    // higher orders the light varies over the element and weighs them too; the ratio that
-    // weighing makes is biased by O(1 / n), one sign next to contacts (the furnished box at
-    // epsilon 1 lost 11.0 / 9.3 % at orders 2 / 3, 0.30 / 0.18 % at the default epsilon), so
-    // its bias is estimated on the kernel-weighted ratio of the same rays and taken off
+    // Taking a large share of the emitter's light, its power is integrated adaptively (Gather).
+    const double large = s_.options_.sibling_share > 0 ? kSiblingLargeShare : kLargeShare;
+    ps.large_share =
+        ps.near && std::max(ps.fr.area / ps.fe.area * ps.side_fmax[0], ps.side_fmax[1]) > large;
+    // At order 1 the element's own light is constant; where it has finer detail below, a far
+    // link shoots the detail's shape (PairSamples::leafy). Not a near one: on the receiver's
+    // nodes the emitter's nodes weigh the detail by a kernel that peaks between them
+    // (SeenUnshot), and the elongated furnace of reflectance 0.99 then lost 1.3 % at order 1
+    // with sibling links (+0.0003 % far only).
+    const bool order1 = ps.le->count() == 1;
+    if (order1 && !ps.near && EmitterExpandable(ps)) LeafyLight(ps);
+    // At order 1 the emitter's own light is constant over the element, so the kernel alone
+    // weighs the rays and the blocked share is unbiased; the detail below it, where the link
+    // shoots that (PairSamples::leafy), loses what the blocked rays carry of it. Weighed by
+    // the kernel alone, a wall element half behind a poster hid the same share of its
+    // detail from the room as of its area, though the half behind was dark: the room got
+    // too little on every such link (coplanar-overlap lost 0.40 % at order 1 with sibling
+    // links; with the detail's own blocked share, 0.1 %). Both are linear in the light, so
+    // a fixed mesh stays one discrete system in every shooting order. At higher orders the
+    // light varies over the element and weighs the rays; the ratio that weighing makes is
+    // biased by O(1 / n), one sign next to contacts (the furnished box at epsilon 1 lost
+    // 11.0 / 9.3 % at orders 2 / 3, 0.30 / 0.18 % at the default epsilon), so its bias is
+    // estimated on the kernel-weighted ratio of the same rays and taken off
     // (Share::kCorrected; 0.000 % then). Tried before and measured: the blocked share
     // weighed by the light moved the fixed-mesh office's small faces 5-10 % with the
     // shooting order; by the kernel alone it lost accuracy on the Cornell box (order 3,
     // epsilon 1e-4, 8 seeds: L1 0.158 -> 0.206 %; corrected: 0.155 %).
-    const Share share = ps.le->count() == 1 ? Share::kBlocked : Share::kCorrected;
-    const double clear = s_.effects_.visibility ? ClearShare(emitter, ps, 8, 0x3b, share) : 1.0;
+    const Share share = order1 ? Share::kBlocked : Share::kCorrected;
+    const double clear = s_.effects_.visibility ? ClearShare(emitter, ps, 8, 0x3b, share,
+                                                             ps.leafy ? ps.leafy_blocked : nullptr)
+                                                : 1.0;
     if (clear == 0) return false;
+    if (ps.leafy)  // the detail over the clear share, which Gather applies to all of it
+      for (int q = 0; q < ps.Q; ++q)
+        for (int c = 0; c < kChannels; ++c)
+          ps.leafy_db[q][c] = ps.leafy_own[c] + (ps.leafy_db[q][c] - ps.leafy_own[c]) / clear;
     double vis[kMaxPoints];
     std::fill(vis, vis + ps.P, clear);
     ++ctx_.counters.quick_links;
-    // Taking a large share of the emitter's light, its power is integrated adaptively (Gather).
-    const double large = s_.options_.sibling_share > 0 ? kSiblingLargeShare : kLargeShare;
-    ps.large_share = ps.near && std::max(ps.fr.area / ps.fe.area * ps.side_fmax[0],
-                                         ps.side_fmax[1]) > large;
     if (plan_tasks_ != nullptr) {
       plan_tasks_->push_back({r, e});
       return true;

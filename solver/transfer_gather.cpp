@@ -90,6 +90,10 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
       for (int j = 0; j < ne; ++j) v += te.psi[q][j] * ps.ue[c * ne + j];
       dbq[q][c] = v * inv_sqrt_ae;
     }
+  // A quick link on an emitter element with detail below it (order 1): its light at the
+  // nodes, the detail divided by the link's uniform clear share (PairSamples::leafy), so that
+  // the clear share, applied to all of it below, leaves the detail unoccluded.
+  if (ps.leafy) std::copy(&ps.leafy_db[0][0], &ps.leafy_db[0][0] + Q * kChannels, &dbq[0][0]);
   // Visibility per receiver node: 1 when every sample pair is clear, else the
   // kernel-weighted visible share of the emitter seen from the node, from a denser jittered
   // set of rays (point-sampled visibility is what limits accuracy in penumbrae).
@@ -229,6 +233,9 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
       for (int c = 0; c < kChannels; ++c) proj[c][0] += proj_rest[c][0];
     }
   }
+  if (ps.leafy)  // what the blocked rays carry of the emitter's detail (PairSamples::leafy)
+    for (int c = 0; c < kChannels; ++c)
+      proj[c][0] -= ps.fr.area * ps.fe.area * ps.leafy_blocked[c] * inv_sqrt_ar;
   float* gather = lr_.Gather(ps.r);
   for (int c = 0; c < kChannels; ++c) {
     ctx_.incident[c] += proj[c][0] * sqrt_ar;  // phi_0 = 1 / sqrt(A_r)
@@ -259,6 +266,28 @@ void TransferKernel::SeenUnshot(const PairSamples& ps, const double* g,
   const int ne = ps.le->count();
   const double inv_sqrt_ae = 1.0 / std::sqrt(ps.fe.area);
   for (int c = 0; c < kChannels; ++c) db[c] = te.psi[0][0] * ps.ue[c * ne] * inv_sqrt_ae;
+}
+
+void TransferKernel::LeafyLight(PairSamples& ps) const {
+  const RuleTable& te = *ps.te;
+  const int ne = ps.le->count();
+  const double inv_sqrt_ae = 1.0 / std::sqrt(ps.fe.area);
+  double own[kChannels] = {0, 0, 0}, fine[kChannels] = {0, 0, 0};
+  for (int q = 0; q < ps.Q; ++q) {
+    EmitterLight(ps, true, te.points[q].s, te.points[q].t, ps.leafy_db[q]);
+    for (int c = 0; c < kChannels; ++c) {
+      double v = 0;
+      for (int j = 0; j < ne; ++j) v += te.psi[q][j] * ps.ue[c * ne + j];
+      own[c] += te.points[q].w * v * inv_sqrt_ae;
+      fine[c] += te.points[q].w * ps.leafy_db[q][c];
+    }
+  }
+  for (int c = 0; c < kChannels; ++c) {
+    ps.leafy_own[c] = own[c];
+    ps.leafy_shift[c] = own[c] - fine[c];
+    for (int q = 0; q < ps.Q; ++q) ps.leafy_db[q][c] += ps.leafy_shift[c];
+  }
+  ps.leafy = true;
 }
 
 double TransferKernel::RefineNearPower(const PairSamples& ps, const double* vis, const NearPower& np,

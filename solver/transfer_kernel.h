@@ -87,6 +87,23 @@ struct PairSamples {
   // shared edge or across a narrow gap): its form factors vary across the outer element so
   // that the node rule's error, of one sign on every such link, adds up over a closed scene.
   bool large_share = false;
+  // A far quick link at order 1 on an emitter element with finer detail below it shoots the
+  // detail's shape, not only the element's constant. `leafy_db`: the light at the emitter's
+  // nodes, the leaves' there shifted by one constant per channel (`leafy_shift`) so that the
+  // rule's mean is the element's own light (`leafy_own`): what the pair carries in all stays
+  // the element's (a shot's links still sum to what it shoots), and it goes where the
+  // emitter's light is. With the constant, the receivers that see the element's bright part
+  // most took too little, and those are the finely meshed receivers, where sibling links put
+  // most quick links: by one sign on every such link. Visibility (TransferKernel::Refine):
+  // the constant takes the kernel's clear share, the detail (leafy_db less leafy_own) its
+  // unoccluded transport less what the blocked rays carry of it (`leafy_blocked`, per
+  // channel, the rays' mean of the kernel times the detail): unbiased, and linear in the
+  // light, so a fixed mesh stays one discrete system in every shooting order.
+  bool leafy = false;
+  double leafy_db[kMaxPoints][kChannels];
+  double leafy_shift[kChannels];
+  double leafy_own[kChannels];
+  double leafy_blocked[kChannels] = {0, 0, 0};
   bool outer_on_receiver = true;
   bool side_sampled[2] = {false, false};
   double form[2][kMaxPoints];
@@ -189,6 +206,9 @@ class TransferKernel {
   // node is seen, the emitter's mean.
   void SeenUnshot(const PairSamples& ps, const double* g, const double (*dbq)[kChannels],
                   double* db) const;
+  // Fills PairSamples::leafy_db, leafy_shift and leafy_own and sets leafy (order 1, the
+  // emitter expandable).
+  void LeafyLight(PairSamples& ps) const;
   // What RefineNearPower integrates, and how finely.
   struct NearPower {
     bool on_receiver;  // the outer integral over the receiver's domain, else the emitter's
@@ -207,8 +227,11 @@ class TransferKernel {
   // Visibility at the nodes of one side (0 receiver, 1 emitter) of a partial pair, from
   // jittered rays to the other element.
   void DenseVisibility(int emitter, const PairSamples& ps, int side, double* vis) const;
-  // The emitter's unshot radiosity at element point (s, t), summed over channels (>= 0),
-  // where its subtree (or a lazy copy's source) knows it: what a ray sampled there carries.
+  // The emitter's unshot radiosity (W/m^2 per channel, `db`) at element point (s, t): with
+  // `below` (EmitterExpandable), from the finest leaf its subtree (or a lazy copy's source)
+  // has there, else from the element's own polynomial.
+  void EmitterLight(const PairSamples& ps, bool below, double s, double t, double* db) const;
+  // The same summed over channels (>= 0): what a ray sampled there carries.
   double EmitterWeight(const PairSamples& ps, double s, double t) const;
   // The kernel-weighted clear share of `rays` (at most kMaxClearRays) jittered segments
   // between the two elements; `salt` makes independent sets. The share is the clear rays'
@@ -218,8 +241,10 @@ class TransferKernel {
   // with `Share::kCorrected` the ratio less the bias the kernel-weighted ratio of the same
   // rays shows against that unbiased share (the quick links' at orders 2 and 3).
   enum class Share { kRatio, kBlocked, kCorrected };
+  // With `blocked_detail` (kChannels) and PairSamples::leafy, also the mean over the rays of
+  // the kernel times the leaves' detail, the blocked rays' only (PairSamples::leafy_blocked).
   double ClearShare(int emitter, const PairSamples& ps, int rays, uint64_t salt,
-                    Share share = Share::kRatio) const;
+                    Share share = Share::kRatio, double* blocked_detail = nullptr) const;
   // The node rule's mean of the kernel over the pair: what the rays' mean kernel estimates.
   double RuleKernel(const PairSamples& ps) const;
   // What the jittered estimates' hashes take of the emitter's shot: draw k at the emitter's

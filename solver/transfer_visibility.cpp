@@ -198,11 +198,12 @@ double TransferKernel::NodeVisibility(const PairSamples& ps, int side, int k) co
   return w > 0 ? wv / w : ps.visible_fraction;
 }
 
-double TransferKernel::EmitterWeight(const PairSamples& ps, double s, double t) const {
+void TransferKernel::EmitterLight(const PairSamples& ps, bool below, double s, double t,
+                                  double* db) const {
   const Element* leaf = ps.e;
   const ElementLayout& l = *ps.le;
   const Shape shape = ps.ge->shape;
-  if (EmitterExpandable(ps)) {
+  if (below) {
     // Patch coordinates of the element's point; its own subtree, or (lazy copy) the source's
     // whole hierarchy: a copy's leaves may not be materialized down to the source's.
     const double scale = static_cast<double>(ps.e->sign) / static_cast<double>(1ull << ps.e->level);
@@ -210,16 +211,27 @@ double TransferKernel::EmitterWeight(const PairSamples& ps, double s, double t) 
     const Element* from = ctx_.emitter_source != nullptr ? ctx_.emitter_source : ps.e;
     leaf = FindLeaf(from, shape, l, ps_, pt);
     PatchToElement(*leaf, ps_, pt, &s, &t);
-  } else if (!ps.emitter_varies) {
-    return 1.0;  // constant over the element: any positive weight
   }
-  double psi[kMaxBasis], db = 0;
+  double psi[kMaxBasis];
   l.basis().Evaluate(s, t, psi);
   const float* u = l.Unshot(leaf);
   const int n = l.count();
-  for (int c = 0; c < kChannels; ++c)
-    for (int j = 0; j < n; ++j) db += psi[j] * u[c * n + j];
-  return std::max(db, 0.0) / std::sqrt(ElementFrame(*ps.ge, *leaf).area);
+  const double inv_sqrt_a = 1.0 / std::sqrt(ElementFrame(*ps.ge, *leaf).area);
+  for (int c = 0; c < kChannels; ++c) {
+    double v = 0;
+    for (int j = 0; j < n; ++j) v += psi[j] * u[c * n + j];
+    db[c] = v * inv_sqrt_a;
+  }
+}
+
+double TransferKernel::EmitterWeight(const PairSamples& ps, double s, double t) const {
+  const bool below = EmitterExpandable(ps);
+  if (!below && !ps.emitter_varies) return 1.0;  // constant: any positive weight
+  double db[kChannels];
+  EmitterLight(ps, below, s, t, db);
+  double sum = 0;
+  for (int c = 0; c < kChannels; ++c) sum += db[c];
+  return std::max(sum, 0.0);
 }
 
 double TransferKernel::RuleKernel(const PairSamples& ps) const {
@@ -229,8 +241,8 @@ double TransferKernel::RuleKernel(const PairSamples& ps) const {
   return g;
 }
 
-double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
-                                  uint64_t salt, Share share) const {
+double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays, uint64_t salt,
+                                  Share share, double* blocked_detail) const {
   HRAD_CHECK(kRays >= 1 && kRays <= kMaxClearRays);
   const PatchGeometry& ge = *ps.ge;
   uint64_t h =
@@ -253,10 +265,12 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
   // the Cornell tall block's front, +17.5 % on the face in some shooting orders).
   double total = 0, clear = 0, total_g = 0, clear_g = 0;
   int facing = 0;
+  const bool detail = blocked_detail != nullptr && ps.leafy;
+  if (blocked_detail != nullptr) std::fill(blocked_detail, blocked_detail + kChannels, 0.0);
   constexpr int kChunk = 16;  // rays cast at once
   for (int k0 = 0; k0 < kRays; k0 += kChunk) {
     Segment segs[kChunk];
-    double w[kChunk], gk[kChunk];
+    double w[kChunk], gk[kChunk], ld[kChunk][kChannels];
     int m = 0;
     for (int k = k0; k < std::min(kRays, k0 + kChunk); ++k) {
       h = SplitMix64(h);
@@ -271,7 +285,19 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
       if (ge.shape == Shape::kTriangle && u + v > 1) u = 1 - u, v = 1 - v;
       const Vec3 x = ps.fr.Point(s, t), y = ps.fe.Point(u, v);
       const double g = PointKernel(x, gr_.normal, y, ge.normal, s_.r2_min_);
-      if (g > 0) segs[m] = {x, y}, gk[m] = g, w[m++] = g * EmitterWeight(ps, u, v);
+      if (!(g > 0)) continue;
+      segs[m] = {x, y}, gk[m] = g;
+      if (detail) {  // what the leaves' light there adds to the element's own (PairSamples::leafy)
+        double light[kChannels], sum = 0;
+        EmitterLight(ps, true, u, v, light);
+        for (int c = 0; c < kChannels; ++c) {
+          ld[m][c] = light[c] + ps.leafy_shift[c] - ps.leafy_own[c];
+          sum += light[c];
+        }
+        w[m++] = g * std::max(sum, 0.0);
+      } else {
+        w[m++] = g * EmitterWeight(ps, u, v);
+      }
     }
     if (m == 0) continue;
     uint8_t hit[kChunk];
@@ -281,6 +307,8 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
     for (int k = 0; k < m; ++k) {
       total += w[k], total_g += gk[k];
       if (!hit[k]) clear += w[k], clear_g += gk[k];
+      if (detail && hit[k])
+        for (int c = 0; c < kChannels; ++c) blocked_detail[c] += gk[k] * ld[k][c] / kRays;
     }
   }
   if (facing == 0) return 1.0;  // no facing sample pair: the analytic part decides
@@ -295,8 +323,8 @@ double TransferKernel::ClearShare(int emitter, const PairSamples& ps, int kRays,
     const double rule = RuleKernel(ps);
     if (rule > 0) {
       const double unbiased = 1.0 - (total_g - clear_g) / (kRays * rule);
-      // By the kernel alone: for an emitter whose light is constant over the element (order
-      // 1; see the quick links in transfer.cpp).
+      // By the kernel alone: for the element's own light, constant over it at order 1 (see
+      // the quick links in transfer.cpp).
       if (share == Share::kBlocked) return std::clamp(unbiased, 0.0, 1.0);
       // Where the light varies over the element (orders 2 and 3), weighed by it, which keeps
       // where the emitter is bright and where it is hidden together (see DenseVisibility):

@@ -113,6 +113,26 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
   }
 }
 
+// At order 1 a quick far link on an emitter element with detail below it shoots the
+// detail's shape (PairSamples::leafy), and visibility takes its own blocked share of that
+// detail. It shot the element's constant: the receivers that see its bright part most took
+// too little, with one sign, and sibling links put most quick links on finely meshed
+// receivers, which are those. With sibling links (share 0.3) these rooms lost 0.36 %
+// (touching-boxes), 0.40 % (slivers) and 0.66 % (coplanar-overlap; a wall element half
+// behind a poster hid as much of its light from the room as of its area, though the half
+// behind was dark); now 0.012 / 0.024 / 0.13 %.
+TEST(ClosedScenes, OrderOneQuickLinksShootTheEmittersDetail) {
+  for (const char* spec : {"touching-boxes", "slivers", "coplanar-overlap"}) {
+    SolveOptions o;
+    o.order = 1;
+    o.convergence = 0.9999;
+    o.sibling_share = 0.3;
+    const auto r = testing::Solve(MakeBuiltinScene(spec), o);
+    testing::ExpectNoEnergyGained(r.energy, spec);
+    EXPECT_GE(Loss(r.energy), -2e-3) << spec;
+  }
+}
+
 // The furnished box (rho 0.9): visibility drawn afresh at every shot of an emitter (the
 // default, SolveOptions::fresh_visibility) against frozen draws, which repeat each link's
 // few-ray error at every bounce. At epsilon 1 (every link quick, 8 rays), measured
