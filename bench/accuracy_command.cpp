@@ -306,6 +306,7 @@ int RunAccuracy(const AccuracyArgs& a) {
     json pj = p.stats;
     pj["order"] = p.order;
     pj["epsilon"] = p.epsilon;
+    pj["sibling_share"] = Options(a, p.order, p.epsilon, true).SiblingShare();  // in effect
     pj["wall_seconds"] = Median(p.walls);
     pj["wall_min"] = *std::min_element(p.walls.begin(), p.walls.end());
     pj["wall_max"] = *std::max_element(p.walls.begin(), p.walls.end());

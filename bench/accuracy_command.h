@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/options.h"
+
 namespace hrad {
 
 struct AccuracyArgs {
@@ -20,7 +22,7 @@ struct AccuracyArgs {
   double convergence = 0.9999;
   double min_area = 1e-6;
   double receiver_detail = 0;  // SolveOptions::receiver_detail of the measured solves
-  double sibling_share = 0;    // SolveOptions::sibling_share of the measured solves
+  double sibling_share = SolveOptions::kSiblingShareByOrder;  // the measured solves' (by order)
   std::string visibility_draws = "fresh";  // frozen or fresh: every solve's, the reference's too
   int repetitions = 3;
   // Visibility seeds per point (SolveOptions::visibility_seed 0 .. N - 1): seed 0 is timed and

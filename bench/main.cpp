@@ -394,8 +394,8 @@ int RunScenes() {
   cmd_solve->add_option("--sibling-share", solve.options.sibling_share,
                         "Take a link onto an already subdivided receiver to its children when it "
                         "and the links its emitter's split made with it would misplace more than "
-                        "this share of the threshold (0: off; 0.3 makes order 1 converge on an "
-                        "elongated furnace; README, accuracy)")
+                        "this share of the threshold (0: off; default -1: 0.3 at order 1, which "
+                        "makes order 1 converge, off at orders 2 and 3; README, accuracy)")
       ->capture_default_str();
   cmd_solve->add_option("--visibility-draws", solve.visibility_draws,
                         "A link's jittered visibility rays: fresh (drawn again at each shot of "
@@ -484,7 +484,8 @@ int RunScenes() {
                            "The measured solves' --receiver-detail (not the reference's)")
       ->capture_default_str();
   cmd_accuracy->add_option("--sibling-share", accuracy.sibling_share,
-                           "The measured solves' --sibling-share (not the reference's)")
+                           "The measured solves' --sibling-share (not the reference's; default "
+                           "-1: by the order, as hrad solve's)")
       ->capture_default_str();
   cmd_accuracy->add_option("--visibility-draws", accuracy.visibility_draws,
                            "Every solve's visibility draws, the reference's too: frozen or fresh "

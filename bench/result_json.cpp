@@ -83,7 +83,7 @@ nlohmann::json ResultJson(const Solver& solver, const VariantStats& vstats, cons
                  {"oracle", OracleName(o.oracle)},
                  {"force_all_effects", o.force_all_effects},
                  {"receiver_detail", o.receiver_detail},
-                 {"sibling_share", o.sibling_share},
+                 {"sibling_share", o.SiblingShare()},
                  {"visibility_draws", VisibilityDrawsName(o.fresh_visibility)},
                  {"visibility_seed", o.visibility_seed},
                  {"cull", o.cull},

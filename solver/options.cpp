@@ -37,8 +37,10 @@ std::string SolveOptions::Validate() const {
   if (max_shots < 1) return "max-shots must be positive";
   if (!(std::isfinite(receiver_detail) && receiver_detail >= 0 && receiver_detail <= 1))
     return "receiver-detail must be in [0, 1], got " + std::to_string(receiver_detail);
-  if (!(std::isfinite(sibling_share) && sibling_share >= 0 && sibling_share <= 100))
-    return "sibling-share must be in [0, 100], got " + std::to_string(sibling_share);
+  if (sibling_share != kSiblingShareByOrder &&
+      !(std::isfinite(sibling_share) && sibling_share >= 0 && sibling_share <= 100))
+    return "sibling-share must be in [0, 100] (or -1: by the order), got " +
+           std::to_string(sibling_share);
   if (order_seed < 0) return "order-seed must be 0 or positive, got " + std::to_string(order_seed);
   if (visibility_seed < 0)
     return "visibility-seed must be 0 or positive, got " + std::to_string(visibility_seed);

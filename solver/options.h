@@ -36,15 +36,22 @@ struct SolveOptions {
   // factor to each piece varies alike), so they add up where each alone passes the
   // threshold. A link onto a receiver element that finer links have subdivided goes to its
   // children when its misplacement times its siblings' number exceeds this share of the
-  // threshold (no new elements, more links). 0: off. 0.3 makes order 1 converge on an
-  // elongated furnace and keeps it within 1 % at every order at reflectance 0.99; with it
-  // quick near links are integrated adaptively from a smaller share of their emitter's
-  // light (transfer.cpp), or the links it pushes down lose energy. It is not the default:
-  // tried as one (2026-12-25), at order 1 it lost 0.3-0.7 % next to contacts and thin
-  // coverings (the box with a floating plate, coplanar-overlap; cause not found) and cost
-  // cornell 1.6-2.0 x the time (README, "Exact answers, hard cases, energy balance"). See
+  // threshold (no new elements, more links). 0: off. kSiblingShareByOrder (the default):
+  // 0.3 at order 1, off at orders 2 and 3 (SiblingShare()). At order 1 it makes the answer
+  // converge as epsilon falls (the elongated furnace, cornell, office-room) and is ahead on
+  // error against time; at orders 2 and 3 it is not ahead everywhere and moves a fixed mesh's
+  // small faces with the shooting order (README, "Exact answers, hard cases, energy
+  // balance"). With it, quick near links are integrated adaptively from a smaller share of
+  // their emitter's light (transfer.cpp), or the links it pushes down lose energy. See
   // Refine in transfer.cpp.
-  double sibling_share = 0;
+  static constexpr double kSiblingShareByOrder = -1;
+  double sibling_share = kSiblingShareByOrder;
+  // The sibling share in effect: sibling_share, or by the order where it is
+  // kSiblingShareByOrder.
+  double SiblingShare() const {
+    if (sibling_share != kSiblingShareByOrder) return sibling_share;
+    return order == 1 ? 0.3 : 0.0;
+  }
   // Sequential shooting order. 0: the paper's, the surface with the largest unshot power
   // first. Otherwise each shot takes a surface drawn, from this seed, among those with at
   // least half the largest unshot power: another order a scheduler could have chosen, to

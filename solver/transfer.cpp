@@ -273,7 +273,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   // their centres 9 % too dark, at every epsilon). Taken to r's children: no new elements.
   Variation vu;  // the unoccluded variation, once computed
   bool have_vu = false;
-  const double sibling_share = s_.options_.sibling_share;
+  const double sibling_share = s_.options_.SiblingShare();
   // Whether r is subdivided: in a lure, whether its receiver's element is, so that a lure
   // takes the links the receiver would (a lure starts as a bare root).
   if ((sibling_share > 0 || s_.options_.receiver_detail > 0) &&
@@ -293,7 +293,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
   // be biased by their alignment), the same for every node.
   if (whole_transport + err_emitter <= kQuickShare * threshold_) {
     // Taking a large share of the emitter's light, its power is integrated adaptively (Gather).
-    const double large = s_.options_.sibling_share > 0 ? kSiblingLargeShare : kLargeShare;
+    const double large = s_.options_.SiblingShare() > 0 ? kSiblingLargeShare : kLargeShare;
     ps.large_share =
         ps.near && std::max(ps.fr.area / ps.fe.area * ps.side_fmax[0], ps.side_fmax[1]) > large;
     // At order 1 the element's own light is constant; where it has finer detail below, a far

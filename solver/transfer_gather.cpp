@@ -233,9 +233,13 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
       for (int c = 0; c < kChannels; ++c) proj[c][0] += proj_rest[c][0];
     }
   }
-  if (ps.leafy)  // what the blocked rays carry of the emitter's detail (PairSamples::leafy)
+  // What the blocked rays carry of the emitter's detail (PairSamples::leafy): an unbiased
+  // estimate, so it may take a link below nothing where next to no light gets through (the
+  // hairline lamp's room, lit only through its gap: the ceiling at -4.5e-5); no link
+  // carries less than nothing.
+  if (ps.leafy)
     for (int c = 0; c < kChannels; ++c)
-      proj[c][0] -= ps.fr.area * ps.fe.area * ps.leafy_blocked[c] * inv_sqrt_ar;
+      proj[c][0] = std::max(0.0, proj[c][0] - ps.fr.area * ps.fe.area * ps.leafy_blocked[c] * inv_sqrt_ar);
   float* gather = lr_.Gather(ps.r);
   for (int c = 0; c < kChannels; ++c) {
     ctx_.incident[c] += proj[c][0] * sqrt_ar;  // phi_0 = 1 / sqrt(A_r)

@@ -120,7 +120,7 @@ TEST(ClosedScenes, BoxWithOccluderBalancesToItsVisibilityNoise) {
 // receivers, which are those. With sibling links (share 0.3) these rooms lost 0.36 %
 // (touching-boxes), 0.40 % (slivers) and 0.66 % (coplanar-overlap; a wall element half
 // behind a poster hid as much of its light from the room as of its area, though the half
-// behind was dark); now 0.012 / 0.024 / 0.13 %.
+// behind was dark); now 0.005 / 0.019 / 0.12 %.
 TEST(ClosedScenes, OrderOneQuickLinksShootTheEmittersDetail) {
   for (const char* spec : {"touching-boxes", "slivers", "coplanar-overlap"}) {
     SolveOptions o;

@@ -230,8 +230,8 @@ TEST(Accuracy, ErrorDecreasesWithEpsilonForEveryOrder) {
 // stays whole, and each piece's light is spread evenly over it. Every piece passes the
 // threshold, together they misplace a quarter of what they carry (the edges 20 % too
 // bright, the centre 9 % too dark), so the end faces stayed 1.84 / 1.57 / 1.55 % high at
-// epsilon 1e-3 / 1e-4 / 1e-5 by default. With sibling links (SolveOptions::sibling_share
-// 0.3) they fall: 1.13 / 0.36 / 0.12 %.
+// epsilon 1e-3 / 1e-4 / 1e-5 without sibling links. With them (SolveOptions::sibling_share
+// 0.3, the default at order 1 since 2026-12-25) they fall: 1.13 / 0.36 / 0.12 %.
 TEST(SiblingLinks, AnElongatedFurnaceAtOrderOneConvergesAsEpsilonFalls) {
   auto worst = [](double epsilon) {
     SolveOptions o;
@@ -248,6 +248,34 @@ TEST(SiblingLinks, AnElongatedFurnaceAtOrderOneConvergesAsEpsilonFalls) {
   const double coarse = worst(1e-3), fine = worst(1e-4);
   EXPECT_LT(fine, 0.006);
   EXPECT_LT(fine, 0.5 * coarse) << "coarse " << coarse << ", fine " << fine;
+}
+
+// Sibling links are on by default at order 1 only (SolveOptions::kSiblingShareByOrder): a
+// default order-1 solve is the share-0.3 solve, link for link, and not the share-0 one; at
+// order 2 the default is off. An explicit share, 0 included, is taken at every order.
+TEST(SiblingLinks, OnByDefaultAtOrderOneOnly) {
+  SolveOptions o;
+  EXPECT_EQ(o.Validate(), "");
+  o.order = 1;
+  EXPECT_EQ(o.SiblingShare(), 0.3);
+  o.order = 2;
+  EXPECT_EQ(o.SiblingShare(), 0.0);
+  o.sibling_share = 0.5;
+  EXPECT_EQ(o.SiblingShare(), 0.5);
+  o.sibling_share = -0.5;
+  EXPECT_NE(o.Validate(), "");
+
+  auto links = [](int order, double share) {
+    SolveOptions so;
+    so.order = order;
+    so.sibling_share = share;
+    return testing::Solve(MakeBuiltinScene("furnace:reflectance=0.8,length=3"), so)
+        .stats.counters.links;
+  };
+  const double by_order = SolveOptions::kSiblingShareByOrder;
+  EXPECT_EQ(links(1, by_order), links(1, 0.3));
+  EXPECT_NE(links(1, by_order), links(1, 0));
+  EXPECT_EQ(links(2, by_order), links(2, 0));
 }
 
 // The links sibling links push onto a receiver's children are small and near, most quick:
