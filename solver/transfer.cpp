@@ -309,7 +309,7 @@ bool TransferKernel::Refine(int emitter, Element* r, Element* e, double siblings
     // the kernel alone, a wall element half behind a poster hid the same share of its
     // detail from the room as of its area, though the half behind was dark: the room got
     // too little on every such link (coplanar-overlap lost 0.40 % at order 1 with sibling
-    // links; with the detail's own blocked share, 0.1 %). Both are linear in the light, so
+    // links; with the detail's own blocked share, 0.12 %). Both are linear in the light, so
     // a fixed mesh stays one discrete system in every shooting order. At higher orders the
     // light varies over the element and weighs the rays; the ratio that weighing makes is
     // biased by O(1 / n), one sign next to contacts (the furnished box at epsilon 1 lost

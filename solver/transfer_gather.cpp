@@ -239,7 +239,8 @@ void TransferKernel::Gather(int emitter, PairSamples& ps, const double* given_vi
   // carries less than nothing.
   if (ps.leafy)
     for (int c = 0; c < kChannels; ++c)
-      proj[c][0] = std::max(0.0, proj[c][0] - ps.fr.area * ps.fe.area * ps.leafy_blocked[c] * inv_sqrt_ar);
+      proj[c][0] = std::max(
+          0.0, proj[c][0] - ps.fr.area * ps.fe.area * ps.leafy_blocked[c] * inv_sqrt_ar);
   float* gather = lr_.Gather(ps.r);
   for (int c = 0; c < kChannels; ++c) {
     ctx_.incident[c] += proj[c][0] * sqrt_ar;  // phi_0 = 1 / sqrt(A_r)
